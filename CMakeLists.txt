@@ -1,0 +1,100 @@
+cmake_minimum_required(VERSION 3.18...4.4)
+project(dfpbf VERSION 0.1.0 LANGUAGES CXX)
+
+# CUDA is optional: the CPU build needs no toolkit. DFPBF_CUDA=AUTO compiles the CUDA parts
+# when nvcc is found, ON insists on them, OFF leaves them out.
+set(DFPBF_CUDA AUTO CACHE STRING "Build the CUDA parts: AUTO, ON or OFF")
+set_property(CACHE DFPBF_CUDA PROPERTY STRINGS AUTO ON OFF)
+option(DFPBF_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(DFPBF_HAVE_CUDA OFF)
+if(NOT DFPBF_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      # RTX-class workstations (Ampere, Ada, Blackwell) and Hopper; override on the command line.
+      set(CMAKE_CUDA_ARCHITECTURES 86 89 90 120)
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    find_package(CUDAToolkit REQUIRED)
+    set(DFPBF_HAVE_CUDA ON)
+  elseif(DFPBF_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "DFPBF_CUDA=ON but no CUDA compiler was found (set CMAKE_CUDA_COMPILER or put nvcc on PATH)")
+  endif()
+endif()
+message(STATUS "dfpbf: CUDA parts ${DFPBF_HAVE_CUDA}")
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(glm CONFIG QUIET)
+find_path(GLM_INCLUDE_DIR glm/vec3.hpp REQUIRED)
+find_package(nlohmann_json 3.9 REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+endif()
+
+# Scene description and sampling: the only code the engine and the reference share.
+add_library(dfpbf_scene STATIC
+  host/scene/scene.cpp
+  host/scene/scene_loader.cpp
+  host/scene/sampling.cpp)
+target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
+target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)
+
+# The independent double-precision reference.
+add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp)
+target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
+
+# The engine: per-particle physics in cuda/ (inline __host__ __device__), the OpenMP backend
+# and the step driver in host/engine/.
+add_library(dfpbf_engine STATIC
+  host/engine/cpu_backend.cpp
+  host/engine/counting_sort_grid_cpu.cpp
+  host/engine/lattice_volume.cpp
+  host/engine/simulation.cpp
+  host/engine/backend_factory.cpp)
+target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
+if(DFPBF_HAVE_CUDA)
+  add_library(dfpbf_cuda STATIC cuda/device_query.cu)
+  target_include_directories(dfpbf_cuda PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(dfpbf_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda -lineinfo>)
+  target_link_libraries(dfpbf_cuda PUBLIC CUDA::cudart)
+  target_link_libraries(dfpbf_engine PUBLIC dfpbf_cuda)
+  target_compile_definitions(dfpbf_engine PUBLIC DFPBF_HAVE_CUDA=1)
+endif()
+
+# Output writers (metrics, VTK) and the command-line program.
+add_library(dfpbf_io STATIC
+  host/io/metrics_writer.cpp
+  host/io/vtk_writer.cpp
+  host/io/output_dir.cpp)
+target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
+
+add_executable(dfpbf
+  host/app/main.cpp
+  host/app/cmd_run.cpp
+  host/app/cmd_compare.cpp
+  host/app/cmd_bench.cpp
+  host/app/cmd_info.cpp
+  host/app/comparison.cpp
+  host/app/progress.cpp
+  host/app/scene_options.cpp)
+target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
+target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})
+
+if(DFPBF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

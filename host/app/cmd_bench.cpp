@@ -1,0 +1,107 @@
+// dfpbf bench: the median time of each phase over many steps, after a warm-up, and a CSV row
+// per phase. Speed is measured here, never asserted in tests.
+#include "app/commands.h"
+#include "engine/backend_factory.h"
+#include "engine/simulation.h"
+#include "scene/sampling.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace dfpbf::app {
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+  const Scene scene = load_scene_with_options(o.scene);
+  const InitialState initial = sample_scene(scene);
+  BackendChoice choice = make_backend(o.scene.backend, scene, initial);
+  const std::string backend_name = choice.backend->name();
+  const uint32_t boundary_count = choice.backend->boundary_count();
+  Simulation sim(scene, std::move(choice.backend));
+  const long steps = sim.planned_steps() > 0 ? sim.planned_steps() : 50;
+
+  std::printf("dfpbf bench: scene '%s', %zu fluid + %u boundary particles, method %s, backend %s\n",
+              scene.name.c_str(), initial.fluid_positions.size(), boundary_count, to_string(scene.solver.method),
+              backend_name.c_str());
+  std::printf("  %d warm-up steps, then %ld timed steps\n", o.warmup, steps);
+  std::fflush(stdout);
+  try {
+    for (int i = 0; i < o.warmup; ++i) sim.step();
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "dfpbf bench: simulation failed during warm-up: %s\n", e.what());
+    return kExitSimulation;
+  }
+  std::vector<std::vector<double>> phase(kPhaseCount);
+  std::vector<double> total, density_it, velocity_it, density_per_it, divergence_per_it;
+  try {
+    for (long s = 0; s < steps; ++s) {
+      const StepReport r = sim.step();
+      for (int p = 0; p < kPhaseCount; ++p) phase[p].push_back(r.ms[p]);
+      total.push_back(r.ms_total);
+      density_it.push_back(r.density_iterations);
+      velocity_it.push_back(r.velocity_iterations);
+      density_per_it.push_back(r.ms[static_cast<int>(Phase::density)] / std::max(1, r.density_iterations));
+      if (r.velocity_iterations > 0)
+        divergence_per_it.push_back(r.ms[static_cast<int>(Phase::divergence)] / r.velocity_iterations);
+    }
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "dfpbf bench: simulation failed: %s\n", e.what());
+    return kExitSimulation;
+  }
+
+  struct Row { std::string name; std::vector<double>* values; };
+  std::vector<Row> rows;
+  for (int p = 0; p < kPhaseCount; ++p) rows.push_back({phase_name(static_cast<Phase>(p)), &phase[p]});
+  rows.push_back({"total", &total});
+  rows.push_back({"density_per_iteration", &density_per_it});
+  rows.push_back({"divergence_per_iteration", &divergence_per_it});
+
+  std::printf("%-26s %12s %12s\n", "phase", "median_ms", "mean_ms");
+  for (const Row& r : rows) std::printf("%-26s %12.3f %12.3f\n", r.name.c_str(), median(*r.values), mean(*r.values));
+  std::printf("iterations a step: density %.2f (median %.0f), velocity %.2f (median %.0f)\n", mean(density_it),
+              median(density_it), mean(velocity_it), median(velocity_it));
+  const double med_total = median(total);
+  std::printf("fluid particles x steps per second: %.3g\n",
+              med_total > 0 ? initial.fluid_positions.size() / (med_total * 1e-3) : 0.0);
+
+  std::string csv = o.csv_path;
+  if (csv.empty()) {
+    std::string tag = o.scene.backend == "auto" ? "auto" : o.scene.backend;
+    csv = "out/bench/" + scene.name + "-" + tag + ".csv";
+  }
+  const std::filesystem::path csv_path(csv);
+  if (csv_path.has_parent_path()) std::filesystem::create_directories(csv_path.parent_path());
+  const std::string partial = csv + ".partial";
+  {
+    std::ofstream f(partial);
+    if (!f) throw std::runtime_error("cannot write " + partial);
+    f << "scene,backend,method,fluid_particles,boundary_particles,steps,phase,median_ms,mean_ms,"
+         "mean_density_iterations,mean_velocity_iterations\n";
+    for (const Row& r : rows) {
+      f << scene.name << ',' << '"' << backend_name << '"' << ',' << to_string(scene.solver.method) << ','
+        << initial.fluid_positions.size() << ',' << boundary_count << ',' << steps << ',' << r.name << ','
+        << median(*r.values) << ',' << mean(*r.values) << ',' << mean(density_it) << ',' << mean(velocity_it) << '\n';
+    }
+    if (!f) throw std::runtime_error("cannot write " + partial);
+  }
+  std::filesystem::rename(partial, csv);
+  std::printf("wrote %s\n", csv.c_str());
+  return kExitOk;
+}
+
+}  // namespace dfpbf::app

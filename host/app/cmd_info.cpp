@@ -1,0 +1,31 @@
+// dfpbf info: what this build can do and what it finds on this machine.
+#include "app/commands.h"
+#include "engine/device_query.h"
+
+#include <omp.h>
+
+#include <cstdio>
+
+namespace dfpbf::app {
+
+int info_command() {
+  std::printf("dfpbf 0.1.0\n");
+  std::printf("backends:\n");
+  std::printf("  cpu   OpenMP, %d threads (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
+  const GpuQuery q = query_gpus();
+  if (!q.built_with_cuda) {
+    std::printf("  cuda  not built: %s\n", q.error.c_str());
+  } else {
+    std::printf("  cuda  CUDA parts compiled (%s); the CUDA solver backend is not part of this version yet\n",
+                q.runtime.c_str());
+    if (q.devices.empty()) std::printf("        %s\n", q.error.c_str());
+    for (const GpuDevice& d : q.devices)
+      std::printf("        device %d: %s, compute %d.%d, %.1f GiB (%.1f GiB free)\n", d.index, d.name.c_str(),
+                  d.compute_major, d.compute_minor, d.total_memory / 1073741824.0, d.free_memory / 1073741824.0);
+  }
+  std::printf("methods: pbf, rpbf, dfpbf, rdfpbf\n");
+  std::printf("renderer: not part of this version yet\n");
+  return kExitOk;
+}
+
+}  // namespace dfpbf::app

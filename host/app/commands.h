@@ -1,0 +1,55 @@
+// The subcommands of the dfpbf program. Each returns the process exit code.
+#pragma once
+
+#include "scene/scene.h"
+#include "scene/scene_loader.h"
+
+#include <string>
+#include <vector>
+
+namespace dfpbf::app {
+
+// Options every scene-running command shares.
+struct SceneOptions {
+  std::string scene_path;
+  std::string backend = "auto";
+  std::string method;            // empty: the scene's
+  long steps = -1;               // < 0: the scene's
+  double duration = -1.0;        // < 0: the scene's
+  std::vector<std::string> sets; // --set key=value
+};
+
+// Loads the scene with every command-line override applied (throws SceneError).
+Scene load_scene_with_options(const SceneOptions& o);
+
+struct RunOptions {
+  SceneOptions scene;
+  std::string out_dir;           // empty: out/<scene name>
+  int vtk_every = -1;            // < 0: the scene's output.vtk_every
+  bool quiet = false;
+};
+
+struct CompareOptions {
+  SceneOptions scene;
+  double tolerance_radii = 0.05; // largest position difference allowed, in particle radii
+};
+
+struct BenchOptions {
+  SceneOptions scene;
+  int warmup = 5;
+  std::string csv_path;          // empty: out/bench/<scene name>-<backend>.csv
+};
+
+int run_command(const RunOptions& o);
+int compare_command(const CompareOptions& o);
+int bench_command(const BenchOptions& o);
+int info_command();
+
+// Exit codes.
+constexpr int kExitOk = 0;
+constexpr int kExitMismatch = 1;     // compare: difference past the tolerance
+constexpr int kExitBadInput = 2;     // scene file, option or backend
+constexpr int kExitSimulation = 3;   // NaN or escaped particle during the run
+constexpr int kExitInterrupted = 130;
+
+}  // namespace dfpbf::app

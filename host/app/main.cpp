@@ -1,0 +1,67 @@
+// dfpbf: divergence-free position based fluids for wind-driven waves (the command line).
+#include "app/commands.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+using namespace dfpbf::app;
+
+namespace {
+void add_scene_options(CLI::App* cmd, SceneOptions& o, bool with_backend = true) {
+  cmd->add_option("scene", o.scene_path, "scene file (JSON, see docs/scenes.md)")->required();
+  if (with_backend)
+    cmd->add_option("--backend", o.backend, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  cmd->add_option("--method", o.method, "pbf, rpbf, dfpbf or rdfpbf (overrides solver.method)");
+  auto* steps = cmd->add_option("--steps", o.steps, "number of steps (overrides time.steps)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--duration", o.duration, "simulated seconds (overrides time.duration)")
+      ->check(CLI::PositiveNumber)->excludes(steps);
+  cmd->add_option("--set", o.sets, "override a scene key: --set solver.omega=0.2 (repeatable)");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dfpbf: divergence-free position based fluids for wind-driven waves"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dfpbf 0.1.0");
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a scene and write DIR/metrics.csv (and VTK files on request)");
+  add_scene_options(run_cmd, run.scene);
+  run_cmd->add_option("--out", run.out_dir, "output folder (default out/<scene name>)");
+  run_cmd->add_option("--vtk-every", run.vtk_every, "write particles as VTK every K steps (0 = never)")->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("--quiet", run.quiet, "no progress line");
+
+  CompareOptions cmp;
+  cmp.scene.steps = 20;
+  auto* cmp_cmd = app.add_subcommand("compare", "run the engine and the double-precision reference side by side");
+  add_scene_options(cmp_cmd, cmp.scene);
+  cmp_cmd->add_option("--tolerance", cmp.tolerance_radii, "largest position difference allowed, in particle radii")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+
+  BenchOptions bench;
+  bench.scene.steps = 50;
+  auto* bench_cmd = app.add_subcommand("bench", "time each phase (medians) and write a CSV");
+  add_scene_options(bench_cmd, bench.scene);
+  bench_cmd->add_option("--warmup", bench.warmup, "steps run before timing")->check(CLI::NonNegativeNumber)->capture_default_str();
+  bench_cmd->add_option("--csv", bench.csv_path, "CSV file (default out/bench/<scene>-<backend>.csv)");
+
+  app.add_subcommand("info", "print the build's features and the devices found");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    if (run_cmd->parsed()) return run_command(run);
+    if (cmp_cmd->parsed()) return compare_command(cmp);
+    if (bench_cmd->parsed()) return bench_command(bench);
+    return info_command();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dfpbf: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+}

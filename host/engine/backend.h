@@ -1,0 +1,90 @@
+// The phases of one step as a backend runs them. The driver (simulation.h) sequences them and
+// applies the stop rules once for every backend; a backend only runs each phase over its
+// particles. Host code sees no CUDA types through this header.
+#pragma once
+
+#include "cuda/core/vec3.cuh"
+#include "cuda/physics/container_clamp.cuh"
+#include "cuda/physics/sph_kernel.cuh"
+#include "engine/step_report.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dfpbf {
+
+// Everything fixed for a run, in the engine's own float terms (built from the Scene).
+struct EngineConfig {
+  SphKernel kernel;
+  float particle_radius;
+  float fluid_volume;       // V of eq. (5)
+  float boundary_volume_scale;  // gamma in V_b = gamma / sum_k W_bk (docs/physics.md)
+  Vec3 gravity;
+  Vec3 container_min, container_max;
+  float domain_margin;      // fluid outside the container grown by this has escaped
+  ContainerClamp clamp;     // collision response with the container walls
+  float epsilon;            // alpha denominator
+  bool inequality;          // DFPBF's inequality constraint (else PBF's equality)
+  bool recompute_alpha;     // PBF recomputes the gradient denominator every iteration
+  float scorr_k, scorr_n, scorr_dq;
+};
+
+struct DensityIterationResult {
+  double error;        // mean of max(C_i, 0)
+  double max_density;  // max rho_i / rho0
+};
+
+// A particle that went wrong: NaN/inf, or outside the domain.
+struct ParticleFault {
+  bool found = false;
+  bool not_finite = false;
+  uint32_t id = 0;     // the particle's index in the initial state
+  Vec3 position{0, 0, 0};
+  Vec3 velocity{0, 0, 0};
+};
+
+struct FinishResult {
+  double velocity_max;
+  ParticleFault fault;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  virtual uint32_t fluid_count() const = 0;
+  virtual uint32_t boundary_count() const = 0;
+
+  // Step 1: v += dt g, x* = x + dt v.
+  virtual void predict(float dt) = 0;
+  // Step 2: sort into grid order and build the neighbour sets at x*. Returns a fault if a
+  // particle lies outside the grid (it has escaped).
+  virtual ParticleFault build_neighbourhoods() = 0;
+  // Step 3.
+  virtual void compute_alpha() = 0;
+  // Step 4, one iteration (4.1-4.6).
+  virtual DensityIterationResult density_iteration(float omega) = 0;
+  // Step 5.
+  virtual void update_velocities(float dt) = 0;
+  // Step 6.
+  virtual void apply_viscosity(float dt, float nu) = 0;
+  // Step 8, one iteration (8.1-8.5); returns err^v.
+  virtual double velocity_iteration(float dt, float omega) = 0;
+  // Step 9 and the checks.
+  virtual FinishResult finish_step() = 0;
+  virtual double max_speed() = 0;
+
+  // Phase timing (host clocks on the CPU, events on a GPU).
+  virtual void phase_begin(Phase p) = 0;
+  virtual void phase_end(Phase p) = 0;
+  // Milliseconds per phase since the last call.
+  virtual std::array<double, kPhaseCount> take_phase_times() = 0;
+
+  // State, in the current (grid) order, with each particle's initial index.
+  virtual void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) = 0;
+  virtual void download_densities(std::vector<float>& density_ratio) = 0;
+};
+
+}  // namespace dfpbf

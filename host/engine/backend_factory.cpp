@@ -1,0 +1,49 @@
+#include "engine/backend_factory.h"
+
+#include "engine/cpu_backend.h"
+#include "engine/device_query.h"
+#include "engine/simulation.h"
+
+namespace dfpbf {
+
+#if !defined(DFPBF_HAVE_CUDA)
+GpuQuery query_gpus() {
+  GpuQuery q;
+  q.built_with_cuda = false;
+  q.error = "this build has no CUDA parts (configured without a CUDA compiler)";
+  return q;
+}
+#endif
+
+namespace {
+std::vector<Vec3> to_vec3s(const std::vector<glm::dvec3>& in) {
+  std::vector<Vec3> out(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i)
+    out[i] = Vec3{static_cast<float>(in[i].x), static_cast<float>(in[i].y), static_cast<float>(in[i].z)};
+  return out;
+}
+
+std::unique_ptr<Backend> make_cpu(const Scene& scene, const InitialState& initial) {
+  return std::make_unique<CpuBackend>(make_engine_config(scene), to_vec3s(initial.fluid_positions),
+                                      to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions));
+}
+}  // namespace
+
+BackendChoice make_backend(const std::string& which, const Scene& scene, const InitialState& initial) {
+  if (which == "cpu") return {make_cpu(scene, initial), "cpu backend, as asked"};
+  if (which == "cuda") {
+    const GpuQuery q = query_gpus();
+    if (!q.built_with_cuda) throw BackendError("--backend cuda: " + q.error + "; use --backend cpu");
+    if (q.devices.empty()) throw BackendError("--backend cuda: " + q.error + "; use --backend cpu");
+    throw BackendError("--backend cuda: the CUDA solver backend is not part of this version yet (GPU found: " +
+                       q.devices.front().name + "); use --backend cpu");
+  }
+  if (which == "auto") {
+    const GpuQuery q = query_gpus();
+    std::string why = q.devices.empty() ? q.error : "the CUDA solver backend is not part of this version yet";
+    return {make_cpu(scene, initial), "cpu backend (auto: " + why + ")"};
+  }
+  throw BackendError("--backend: expected auto, cpu or cuda, got '" + which + "'");
+}
+
+}  // namespace dfpbf

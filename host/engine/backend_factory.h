@@ -1,0 +1,27 @@
+// Picks and builds the backend a run asked for (--backend auto|cpu|cuda).
+#pragma once
+
+#include "engine/backend.h"
+#include "scene/sampling.h"
+#include "scene/scene.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace dfpbf {
+
+class BackendError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct BackendChoice {
+  std::unique_ptr<Backend> backend;
+  std::string note;  // why this one was taken, for the run's first lines
+};
+
+// Throws BackendError naming what is missing when the asked-for backend cannot run.
+BackendChoice make_backend(const std::string& which, const Scene& scene, const InitialState& initial);
+
+}  // namespace dfpbf

@@ -1,0 +1,77 @@
+// The independent CPU reference: a plain, double-precision, literal reading of docs/physics.md
+// (the paper's Appendices A, B and D). It shares no physics code with the engine, only the
+// scene description, and is the oracle both backends are compared with. Slow on purpose.
+#pragma once
+
+#include "scene/sampling.h"
+#include "scene/scene.h"
+
+#include <glm/vec3.hpp>
+
+#include <vector>
+
+namespace dfpbf::reference {
+
+struct ReferenceStepReport {
+  double dt = 0.0;
+  int density_iterations = 0;
+  double density_error = 0.0;     // err_k of the last density iteration
+  double density_max = 0.0;       // rho_max / rho0 of the last density iteration
+  int velocity_iterations = 0;
+  double divergence_error = 0.0;  // err^v of the last velocity iteration, NaN for PBF
+  double velocity_max = 0.0;
+};
+
+// Particle i of the reference is fluid particle i of InitialState: ids never change.
+class ReferenceSolver {
+ public:
+  ReferenceSolver(const Scene& scene, const InitialState& initial);
+
+  // One whole step of Algorithm A4 (docs/physics.md steps 0-9). Throws std::runtime_error
+  // naming the step and particle on NaN or a particle outside the domain.
+  ReferenceStepReport step();
+
+  // The phases, for tests that feed both engine and reference the same inputs. They act on
+  // predicted_positions() / velocities() as they stand.
+  void find_neighbours();                 // step 2 at the predicted positions
+  void compute_alpha();                   // step 3
+  double density_iteration();             // step 4.1-4.6 once; returns err_k
+  void update_velocities();               // step 5
+  void apply_viscosity();                 // step 6
+  double velocity_iteration();            // step 8.1-8.5 once; returns err^v_k
+
+  std::vector<glm::dvec3>& positions() { return x_; }
+  std::vector<glm::dvec3>& predicted_positions() { return xp_; }
+  std::vector<glm::dvec3>& velocities() { return v_; }
+  const std::vector<double>& densities() const { return rho_; }        // rho_i / rho0
+  const std::vector<double>& alphas() const { return alpha_; }
+  const std::vector<double>& lambdas() const { return lambda_; }
+  const std::vector<double>& divergence() const { return cv_; }        // C^v_i
+  const std::vector<glm::dvec3>& boundary_positions() const { return xb_; }
+  const std::vector<double>& boundary_volumes() const { return vb_; }
+  const std::vector<std::vector<int>>& fluid_neighbours() const { return nf_; }
+  const std::vector<std::vector<int>>& boundary_neighbours() const { return nb_; }
+  double fluid_volume() const { return volume_; }
+  // gamma in V_b = gamma / sum_k W_bk: scene.boundary_volume_scale, or the calibrated value
+  // (docs/physics.md, "Boundary volume") when scene.boundary_volume_calibrated.
+  double boundary_volume_scale() const { return gamma_; }
+  double time() const { return time_; }
+  long step_index() const { return step_; }
+  void set_dt(double dt) { dt_ = dt; }    // the dt the phases use (step() sets it itself)
+
+  // The kernel as the reference evaluates it, for the kernel tests.
+  double kernel(const glm::dvec3& r) const;
+  glm::dvec3 kernel_gradient(const glm::dvec3& r) const;
+
+ private:
+  Scene scene_;
+  double calibrate_boundary_volume_scale() const;  // needs h_ and volume_ set
+
+  double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
+  long step_ = 0;
+  std::vector<glm::dvec3> x_, xp_, v_, xb_;
+  std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
+  std::vector<std::vector<int>> nf_, nb_;
+};
+
+}  // namespace dfpbf::reference

@@ -1,0 +1,97 @@
+// The scene description: everything a run needs to know, as read from a scene file
+// (docs/scenes.md). It is the only thing the engine and the independent CPU reference share.
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include <string>
+#include <vector>
+
+namespace dfpbf {
+
+// pbf/rpbf: Macklin & Mueller 2013 equality density constraint, gradient denominator
+// recomputed every iteration, no velocity solver. dfpbf/rdfpbf: the paper's inequality
+// constraints, alpha once a step, divergence-free velocity solver.
+enum class Method { pbf, rpbf, dfpbf, rdfpbf };
+
+// cubic: the cubic spline for both W and grad W. poly6_spiky: Poly6 for W, Spiky for grad W.
+enum class KernelKind { cubic, poly6_spiky };
+
+enum class TimeStepMode { fixed, cfl };
+
+const char* to_string(Method m);
+const char* to_string(KernelKind k);
+const char* to_string(TimeStepMode m);
+bool uses_divergence_solver(Method m);  // dfpbf, rdfpbf
+bool uses_equality_constraint(Method m);  // pbf, rpbf
+double default_omega(Method m);  // 0 for pbf/dfpbf, 0.1 for rpbf/rdfpbf
+double default_epsilon(Method m);  // in units of D0: 0.01 for dfpbf/rdfpbf, 0.5 for pbf/rpbf
+
+struct Box {
+  glm::dvec3 min{0.0};
+  glm::dvec3 max{0.0};
+};
+
+struct FluidBlock {
+  Box box;
+  glm::dvec3 velocity{0.0};
+};
+
+struct SolverSettings {
+  Method method = Method::rdfpbf;
+  double omega = 0.1;               // relaxation factor of eq. (13) and (21)
+  double density_error = 1e-4;      // eta: mean of max(rho/rho0 - 1, 0) over fluid particles
+  double divergence_error = 1e-3;   // eta_v: dt * mean of max(C^v, 0)
+  int min_density_iterations = 1;
+  int max_density_iterations = 100;
+  int min_velocity_iterations = 1;
+  int max_velocity_iterations = 100;
+  // Added to the constraint-gradient denominator of alpha (eq. 11), in units of D0, the
+  // denominator of a particle inside the resting lattice (docs/physics.md).
+  double epsilon = 0.01;
+  KernelKind kernel = KernelKind::cubic;
+  double viscosity = 0.0;           // nu of eq. (6), m^2/s
+  // PBF tensile-instability term of Macklin & Mueller (s_corr); k = 0 switches it off.
+  double scorr_k = 0.0;
+  double scorr_n = 4.0;
+  double scorr_dq = 0.2;            // Delta q as a fraction of the support radius
+};
+
+struct TimeSettings {
+  TimeStepMode mode = TimeStepMode::fixed;
+  double dt = 0.005;                // the fixed step, and the upper clamp of the CFL step
+  double cfl_factor = 1.0;          // c in dt = c * 0.4 * 2r / v_max
+  double dt_min = 1e-4;
+  double duration = 1.0;            // seconds of simulated time; steps wins when > 0
+  int steps = 0;
+};
+
+struct OutputSettings {
+  int vtk_every = 0;                // write a VTK file every K steps; 0 = never
+};
+
+struct Scene {
+  std::string name;
+  std::string description;
+  std::string source_path;          // the file it was read from, for messages
+  double particle_radius = 0.025;   // r; lattice spacing 2r, support radius h = 4r
+  double rest_density = 1000.0;
+  glm::dvec3 gravity{0.0, 0.0, -9.81};
+  Box container;                    // closed box lined with one layer of boundary particles
+  double boundary_spacing = 1.0;    // boundary sample spacing, in particle radii
+  // gamma in V_b = gamma / sum_k W_bk. Calibrated (the default): gamma such that a fluid particle
+  // one lattice spacing from a flat wall, in a resting lattice, has exactly the rest density.
+  bool boundary_volume_calibrated = true;
+  double boundary_volume_scale = 1.0;  // used when not calibrated; 1 is plain Akinci et al. 2012
+  // Keep predicted positions one radius inside the container after each density iteration.
+  bool clamp_to_container = true;
+  std::vector<FluidBlock> fluid_blocks;
+  SolverSettings solver;
+  TimeSettings time;
+  OutputSettings output;
+
+  double support_radius() const { return 4.0 * particle_radius; }
+  double lattice_spacing() const { return 2.0 * particle_radius; }
+};
+
+}  // namespace dfpbf

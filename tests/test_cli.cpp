@@ -1,0 +1,194 @@
+// The dfpbf program end to end: exit codes, messages that name the file and key, and outputs
+// that exist only for finished runs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result run_dfpbf(const std::string& args) {
+  const std::string cmd = std::string(DFPBF_BINARY) + " " + args + " 2>&1";
+  Result r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, p)) r.output += buf;
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("dfpbf_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A tiny dam break (about 300 particles) so that the program runs in a fraction of a second.
+std::string tiny_scene(const std::string& solver_extra = "", const std::string& velocity = "[0, 0, 0]") {
+  return R"({
+  "name": "tiny",
+  "particle_radius": 0.025,
+  "container": {"min": [0, 0, 0], "max": [0.6, 0.3, 0.4]},
+  "fluid_blocks": [{"min": [0, 0, 0], "max": [0.25, 0.3, 0.3], "velocity": )" + velocity + R"(}],
+  "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
+             "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
+             "max_velocity_iterations": 100, "epsilon": 1e-6, "kernel": "cubic", "viscosity": 1e-3,
+             "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2)" + solver_extra + R"(},
+  "time": {"mode": "fixed", "dt": 0.005, "steps": 10}
+})";
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(Cli, RunWritesMetricsAndSummaryForAFinishedRun) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  const Result r = run_dfpbf("run " + t / "tiny.json" + " --backend cpu --quiet --out " + t / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = read_file(t / "out/metrics.csv");
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  for (const char* col : {"step", "time", "dt", "density_iterations", "velocity_iterations", "density_error_mean",
+                          "density_max", "divergence_error", "velocity_max", "ms_total", "ms_grid", "ms_density"})
+    EXPECT_NE(("," + header + ",").find(std::string(",") + col + ","), std::string::npos) << col;
+  int rows = 0;
+  while (std::getline(lines, line)) ++rows;
+  EXPECT_EQ(rows, 10);
+  EXPECT_TRUE(fs::exists(t / "out/run.json"));
+  EXPECT_FALSE(fs::exists(t / "out/metrics.csv.partial"));
+  EXPECT_NE(read_file(t / "out/run.json").find("\"complete\": true"), std::string::npos);
+}
+
+TEST(Cli, VtkFilesOnRequest) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  const Result r = run_dfpbf("run " + t / "tiny.json" + " --backend cpu --quiet --vtk-every 5 --out " + t / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"vtk/particles_000000.vtk", "vtk/particles_000005.vtk", "vtk/particles_000010.vtk"})
+    EXPECT_TRUE(fs::exists(t / ("out/" + std::string(f)))) << f;
+  EXPECT_EQ(read_file(t / "out/vtk/particles_000005.vtk").rfind("# vtk DataFile Version 3.0", 0), 0u);
+}
+
+TEST(Cli, BadSceneNamesFileAndKeyAndWritesNothing) {
+  TempDir t;
+  struct Case {
+    std::string text, needle;
+  };
+  std::string misspelled = tiny_scene();
+  misspelled.replace(misspelled.find("\"viscosity\""), 11, "\"viscosty\"");
+  std::string bad_method = tiny_scene();
+  bad_method.replace(bad_method.find("\"rdfpbf\""), 8, "\"sph\"");
+  std::string bad_radius = tiny_scene();
+  bad_radius.replace(bad_radius.find("0.025"), 5, "-0.01");
+  const Case cases[] = {{misspelled, "solver.viscosty"}, {bad_method, "solver.method"},
+                        {bad_radius, "particle_radius"}, {"{ not json", "line 1"}};
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string scene = t / ("bad" + std::to_string(k) + ".json");
+    const std::string out = t / ("out" + std::to_string(k++));
+    write(scene, c.text);
+    const Result r = run_dfpbf("run " + scene + " --backend cpu --quiet --out " + out);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(scene), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "a failed load must not create " << out;
+  }
+  const Result missing = run_dfpbf("run " + t / "nope.json" + " --quiet --out " + t / "o");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("nope.json"), std::string::npos) << missing.output;
+  const Result bad_set = run_dfpbf("run " + t / "bad0.json" + " --set solver.omgea=1 --quiet --out " + t / "o");
+  EXPECT_EQ(bad_set.code, 2);
+}
+
+TEST(Cli, FailedRunLeavesNoFinishedLookingOutput) {
+  TempDir t;
+  // Water thrown at the wall at 300 m/s escapes in the first step.
+  std::string text = tiny_scene("", "[300, 0, 0]");
+  text.replace(text.find("\"container\""), 0, "\"boundary\": {\"clamp\": false},\n  ");
+  write(t / "fast.json", text);
+  const Result r = run_dfpbf("run " + t / "fast.json" + " --backend cpu --quiet --out " + t / "out");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("step 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "out/run.json"));
+  EXPECT_FALSE(fs::exists(t / "out/metrics.csv"));
+  EXPECT_TRUE(fs::exists(t / "out/metrics.csv.partial"));
+}
+
+TEST(Cli, CompareAgainstTheReferencePasses) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  const Result r = run_dfpbf("compare " + t / "tiny.json" + " --backend cpu --steps 8");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("PASS"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tolerance"), std::string::npos) << r.output;
+}
+
+TEST(Cli, CompareFailsWhenTheToleranceIsImpossible) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  // float32 against float64 cannot agree to 1e-12 radii after a step of motion.
+  const Result r = run_dfpbf("compare " + t / "tiny.json" + " --backend cpu --steps 3 --tolerance 1e-12");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BenchPrintsPhasesAndWritesCsv) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  const Result r = run_dfpbf("bench " + t / "tiny.json" + " --backend cpu --steps 4 --warmup 1 --csv " + t / "b.csv");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* phase : {"grid", "alpha", "density", "viscosity", "divergence", "total"})
+    EXPECT_NE(r.output.find(phase), std::string::npos) << phase;
+  const std::string csv = read_file(t / "b.csv");
+  EXPECT_NE(csv.find("density_per_iteration"), std::string::npos);
+  EXPECT_NE(csv.find(",total,"), std::string::npos);
+}
+
+TEST(Cli, CudaBackendWithoutUsableGpuFailsClearly) {
+  TempDir t;
+  write(t / "tiny.json", tiny_scene());
+  const Result r = run_dfpbf("run " + t / "tiny.json" + " --backend cuda --quiet --out " + t / "out");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--backend cuda"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "out"));
+}
+
+TEST(Cli, InfoListsBackends) {
+  const Result r = run_dfpbf("info");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("cpu"), std::string::npos);
+  EXPECT_NE(r.output.find("cuda"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,195 @@
+// Every engine phase equals the independent double-precision reference on fresh random inputs:
+// a jittered, slightly compressed lattice with random velocities inside a box of boundary
+// particles. Both see bit-equal inputs; errors are relative to the largest reference value.
+#include "engine_test_support.h"
+#include "reference/reference_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+using namespace dfpbf;
+
+namespace {
+
+struct PhaseCase {
+  Method method;
+  KernelKind kernel;
+  double scorr_k;
+  const char* name;
+};
+
+double relative_error(const std::vector<double>& engine, const std::vector<double>& ref) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    num = std::max(num, std::abs(engine[i] - ref[i]));
+    den = std::max(den, std::abs(ref[i]));
+  }
+  return den > 0.0 ? num / den : num;
+}
+
+double relative_error(const std::vector<glm::dvec3>& engine, const std::vector<glm::dvec3>& ref) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const glm::dvec3 d = engine[i] - ref[i];
+    num = std::max(num, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+    den = std::max(den, std::sqrt(ref[i].x * ref[i].x + ref[i].y * ref[i].y + ref[i].z * ref[i].z));
+  }
+  return den > 0.0 ? num / den : num;
+}
+
+// Engine arrays are in grid order; put them back into initial order through the ids.
+template <class T, class U>
+std::vector<U> by_id(const std::vector<T>& values, const std::vector<uint32_t>& ids, U (*convert)(const T&)) {
+  std::vector<U> out(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) out[ids[k]] = convert(values[k]);
+  return out;
+}
+double to_double(const float& f) { return f; }
+glm::dvec3 to_dvec(const Vec3& v) { return glm::dvec3(v.x, v.y, v.z); }
+
+std::vector<glm::dvec3> difference(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b) {
+  std::vector<glm::dvec3> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
+  return d;
+}
+
+class EnginePhasesVsReference : public ::testing::TestWithParam<PhaseCase> {};
+
+TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
+  const PhaseCase pc = GetParam();
+  const double r = 0.025;
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, pc.method);
+  scene.solver.kernel = pc.kernel;
+  scene.solver.viscosity = 0.01;
+  scene.solver.scorr_k = pc.scorr_k;
+  scene.solver.omega = 0.1;
+  const float dt = 0.005f;
+
+  // Fresh random inputs every run of the test: the seed comes from the clock, and is printed.
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.15 * r, 0.15 * r);
+  std::normal_distribution<double> speed(0.0, 0.5);
+  InitialState st;
+  const double s = 2.0 * r * 0.96;  // slightly compressed, so that many constraints are active
+  for (double x = 0.06; x < 0.55; x += s)
+    for (double y = 0.06; y < 0.45; y += s)
+      for (double z = 0.03; z < 0.42; z += s) {
+        st.fluid_positions.push_back({x + jitter(rng), y + jitter(rng), z + jitter(rng)});
+        st.fluid_velocities.push_back({speed(rng), speed(rng), speed(rng)});
+      }
+  st.boundary_positions = sample_box_surface(scene.container, r);
+  test::round_to_float(st.fluid_positions);
+  test::round_to_float(st.fluid_velocities);
+  test::round_to_float(st.boundary_positions);
+  const std::size_t n = st.fluid_positions.size();
+  ASSERT_GT(n, 500u);
+
+  auto eng = test::make_cpu_backend(scene, st);
+  reference::ReferenceSolver ref(scene, st);
+  ref.set_dt(dt);
+  // x* = x + dt v, computed once in float and given to both.
+  std::vector<Vec3> xp(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 x = eng->positions()[i], v = eng->velocities()[i];
+    xp[i] = x + dt * v;
+  }
+  eng->predicted_positions() = xp;
+  ref.predicted_positions() = test::to_dvec3s(xp);
+
+  ASSERT_FALSE(eng->build_neighbourhoods().found);
+  ref.find_neighbours();
+  const auto& ids = eng->ids();
+  {
+    // Same neighbour counts particle by particle (the exact sets are tested in test_grid).
+    const auto& fo = eng->fluid_neighbour_offsets();
+    const auto& bo = eng->boundary_neighbour_offsets();
+    for (std::size_t k = 0; k < n; ++k) {
+      ASSERT_EQ(fo[k + 1] - fo[k], ref.fluid_neighbours()[ids[k]].size()) << "particle " << ids[k];
+      ASSERT_EQ(bo[k + 1] - bo[k], ref.boundary_neighbours()[ids[k]].size()) << "particle " << ids[k];
+    }
+  }
+
+  eng->compute_alpha();
+  ref.compute_alpha();
+  EXPECT_LT(relative_error(by_id(eng->alphas(), ids, to_double), ref.alphas()), 1e-5) << "alpha";
+
+  // Three density iterations: density, lambda, the position correction and the error.
+  for (int it = 0; it < 3; ++it) {
+    const std::vector<glm::dvec3> before = ref.predicted_positions();
+    const DensityIterationResult e = eng->density_iteration(static_cast<float>(scene.solver.omega));
+    const double err_ref = ref.density_iteration();
+    const auto rho = by_id(eng->densities(), ids, to_double);
+    EXPECT_LT(relative_error(rho, ref.densities()), 1e-5) << "density, iteration " << it;
+    EXPECT_LT(relative_error(by_id(eng->lambdas(), ids, to_double), ref.lambdas()), 2e-4) << "lambda, iteration " << it;
+    EXPECT_NEAR(e.error, err_ref, 1e-4 * std::abs(err_ref) + 1e-7) << "density error, iteration " << it;
+    const auto xe = by_id(eng->predicted_positions(), ids, to_dvec);
+    EXPECT_LT(relative_error(difference(xe, before), difference(ref.predicted_positions(), before)), 2e-3)
+        << "position correction, iteration " << it;
+    // Keep both on exactly the same positions for the next phase.
+    ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
+  }
+  if (uses_equality_constraint(pc.method)) return;  // PBF has no velocity phases of its own
+
+  eng->update_velocities(dt);
+  ref.update_velocities();
+  EXPECT_LT(relative_error(by_id(eng->velocities(), ids, to_dvec), ref.velocities()), 1e-4) << "velocity update";
+  ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
+
+  const std::vector<glm::dvec3> v_before = ref.velocities();
+  eng->apply_viscosity(dt, static_cast<float>(scene.solver.viscosity));
+  ref.apply_viscosity();
+  EXPECT_LT(relative_error(difference(by_id(eng->velocities(), ids, to_dvec), v_before),
+                           difference(ref.velocities(), v_before)), 1e-4) << "viscosity";
+  ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
+
+  for (int it = 0; it < 3; ++it) {
+    const std::vector<glm::dvec3> before = ref.velocities();
+    const double e = eng->velocity_iteration(dt, static_cast<float>(scene.solver.omega));
+    const double err_ref = ref.velocity_iteration();
+    EXPECT_LT(relative_error(by_id(eng->divergences(), ids, to_double), ref.divergence()), 1e-4)
+        << "divergence, iteration " << it;
+    EXPECT_NEAR(e, err_ref, 1e-4 * std::abs(err_ref) + 1e-9) << "divergence error, iteration " << it;
+    EXPECT_LT(relative_error(difference(by_id(eng->velocities(), ids, to_dvec), before),
+                             difference(ref.velocities(), before)), 2e-3) << "velocity correction, iteration " << it;
+    ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Engine, EnginePhasesVsReference,
+    ::testing::Values(PhaseCase{Method::rdfpbf, KernelKind::cubic, 0.0, "rdfpbf_cubic"},
+                      PhaseCase{Method::dfpbf, KernelKind::poly6_spiky, 0.0, "dfpbf_poly6_spiky"},
+                      PhaseCase{Method::pbf, KernelKind::poly6_spiky, 0.1, "pbf_poly6_spiky_scorr"},
+                      PhaseCase{Method::rpbf, KernelKind::cubic, 0.0, "rpbf_cubic"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
+  const double r = 0.025;
+  const Scene scene = test::box_scene({0.5, 0.4, 0.3}, {0.0, 0.0, 0.0}, {0.25, 0.4, 0.3}, r, Method::rdfpbf);
+  InitialState st = sample_scene(scene);
+  test::round_to_float(st.fluid_positions);
+  test::round_to_float(st.boundary_positions);
+  auto eng = test::make_cpu_backend(scene, st);
+  reference::ReferenceSolver ref(scene, st);
+  EXPECT_NEAR(make_engine_config(scene).fluid_volume, ref.fluid_volume(), 1e-6 * ref.fluid_volume());
+  // Boundary particles are sorted once in the engine: match them by their exact position.
+  std::map<std::array<float, 3>, double> ref_volume;
+  for (std::size_t b = 0; b < ref.boundary_positions().size(); ++b) {
+    const glm::dvec3 p = ref.boundary_positions()[b];
+    ref_volume[{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)}] = ref.boundary_volumes()[b];
+  }
+  ASSERT_EQ(ref_volume.size(), eng->boundary_positions().size());
+  double worst = 0.0;
+  for (std::size_t b = 0; b < eng->boundary_positions().size(); ++b) {
+    const Vec3 p = eng->boundary_positions()[b];
+    const double want = ref_volume.at({p.x, p.y, p.z});
+    worst = std::max(worst, std::abs(eng->boundary_volumes()[b] - want) / want);
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+}  // namespace

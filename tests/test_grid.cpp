@@ -1,0 +1,119 @@
+// The counting-sort grid's neighbour sets equal brute force exactly: random points (negative
+// coordinates included), points on cell faces, and both fluid-fluid and fluid-boundary sets.
+#include "engine_test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+using namespace dfpbf;
+
+namespace {
+
+EngineConfig grid_config(Vec3 lo, Vec3 hi, float h) {
+  EngineConfig c{};
+  c.kernel = make_sph_kernel(KernelType::cubic, h);
+  c.particle_radius = h / 4;
+  c.fluid_volume = 1.0f;
+  c.boundary_volume_scale = 1.0f;
+  c.container_min = lo;
+  c.container_max = hi;
+  c.domain_margin = h;
+  c.epsilon = 1e-6f;
+  c.inequality = true;
+  return c;
+}
+
+using PairSet = std::set<std::pair<uint32_t, uint32_t>>;
+
+void expect_neighbours_equal_brute_force(const std::vector<Vec3>& fluid, const std::vector<Vec3>& boundary,
+                                         Vec3 lo, Vec3 hi, float h) {
+  CpuBackend b(grid_config(lo, hi, h), fluid, std::vector<Vec3>(fluid.size(), Vec3{0, 0, 0}), boundary);
+  b.predicted_positions() = fluid;
+  const ParticleFault f = b.build_neighbourhoods();
+  ASSERT_FALSE(f.found);
+  const float h2 = h * h;
+  // Brute force over the original order, with the same float distance test.
+  PairSet want_fluid, want_boundary;
+  for (uint32_t i = 0; i < fluid.size(); ++i) {
+    for (uint32_t j = 0; j < fluid.size(); ++j)
+      if (i != j && length_squared(fluid[i] - fluid[j]) < h2) want_fluid.insert({i, j});
+    for (uint32_t k = 0; k < boundary.size(); ++k)
+      if (length_squared(fluid[i] - boundary[k]) < h2) want_boundary.insert({i, k});
+  }
+  // The engine's sets, mapped back through the ids (fluid) and through positions (boundary,
+  // which is sorted once and carries no id: match by exact coordinates).
+  const auto& ids = b.ids();
+  const auto& fo = b.fluid_neighbour_offsets();
+  const auto& fi = b.fluid_neighbour_indices();
+  const auto& bo = b.boundary_neighbour_offsets();
+  const auto& bi = b.boundary_neighbour_indices();
+  std::vector<uint32_t> boundary_original(b.boundary_positions().size());
+  for (uint32_t s = 0; s < boundary_original.size(); ++s) {
+    const Vec3 p = b.boundary_positions()[s];
+    const auto it = std::find_if(boundary.begin(), boundary.end(),
+                                 [&](const Vec3& q) { return q.x == p.x && q.y == p.y && q.z == p.z; });
+    ASSERT_NE(it, boundary.end());
+    boundary_original[s] = static_cast<uint32_t>(it - boundary.begin());
+  }
+  PairSet got_fluid, got_boundary;
+  for (uint32_t s = 0; s < fluid.size(); ++s) {
+    for (uint32_t k = fo[s]; k < fo[s + 1]; ++k) {
+      const bool fresh = got_fluid.insert({ids[s], ids[fi[k]]}).second;
+      EXPECT_TRUE(fresh) << "duplicate neighbour";
+    }
+    for (uint32_t k = bo[s]; k < bo[s + 1]; ++k) got_boundary.insert({ids[s], boundary_original[bi[k]]});
+  }
+  EXPECT_EQ(got_fluid, want_fluid);
+  EXPECT_EQ(got_boundary, want_boundary);
+  EXPECT_GT(want_fluid.size(), fluid.size()) << "the test should have many neighbours";
+}
+
+TEST(EngineGrid, RandomPointsWithNegativeCoordinatesMatchBruteForce) {
+  const float h = 0.1f;
+  const Vec3 lo{-0.73f, -0.41f, -0.22f}, hi{0.37f, 0.29f, 0.18f};
+  std::mt19937 rng(12345);
+  for (int round = 0; round < 3; ++round) {
+    std::uniform_real_distribution<float> ux(lo.x, hi.x), uy(lo.y, hi.y), uz(lo.z, hi.z);
+    std::vector<Vec3> fluid(1500), boundary(600);
+    for (auto& p : fluid) p = Vec3{ux(rng), uy(rng), uz(rng)};
+    for (auto& p : boundary) p = Vec3{ux(rng), uy(rng), uz(rng)};
+    expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
+  }
+}
+
+TEST(EngineGrid, PointsOnCellFacesMatchBruteForce) {
+  const float h = 0.1f;
+  const Vec3 lo{-0.5f, -0.5f, -0.5f}, hi{0.5f, 0.5f, 0.5f};
+  const GridGeometry g = make_grid_geometry(lo, hi, h * (1.0f + 1e-4f), 2);
+  std::vector<Vec3> fluid, boundary;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.45f, 0.45f);
+  // Points whose coordinates are exact cell faces (on one, two or three axes), and points at
+  // multiples of h from the centre: distances of exactly h must be left out (|x| < h).
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; j += 2) {
+      const float fx = g.origin.x + static_cast<float>(i + 7) * g.cell_size;
+      const float fy = g.origin.y + static_cast<float>(j + 7) * g.cell_size;
+      fluid.push_back(Vec3{fx, fy, u(rng)});
+      fluid.push_back(Vec3{fx, u(rng), u(rng)});
+      fluid.push_back(Vec3{0.1f * i, 0.1f * j, 0.0f});
+      boundary.push_back(Vec3{u(rng), fy, fx});
+    }
+  for (int i = 0; i < 400; ++i) fluid.push_back(Vec3{u(rng), u(rng), u(rng)});
+  expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
+}
+
+TEST(EngineGrid, ParticleOutsideTheGridIsReportedWithItsId) {
+  const float h = 0.1f;
+  std::vector<Vec3> fluid{{0.1f, 0.1f, 0.1f}, {0.2f, 0.2f, 0.2f}, {5.0f, 0.1f, 0.1f}};
+  CpuBackend b(grid_config(Vec3{0, 0, 0}, Vec3{1, 1, 1}, h), fluid, {}, {});
+  b.predicted_positions() = fluid;
+  const ParticleFault f = b.build_neighbourhoods();
+  EXPECT_TRUE(f.found);
+  EXPECT_EQ(f.id, 2u);
+  EXPECT_FLOAT_EQ(f.position.x, 5.0f);
+}
+
+}  // namespace

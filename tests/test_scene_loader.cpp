@@ -1,0 +1,584 @@
+// Scene files (host/scene/scene_loader.h, docs/scenes.md): every bad input gives a message
+// naming the file, the key and what was expected; --set overrides; the shipped scenes load and
+// give the particle counts the docs and the paper state.
+#include "scene/sampling.h"
+#include "scene/scene.h"
+#include "scene/scene_loader.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+using dfpbf::SceneError;
+using dfpbf::SceneOverride;
+using json = nlohmann::json;
+
+const char* const kOrigin = "scenes/x.json";
+
+// A valid scene with every key spelled out; tests break one thing at a time.
+json base() {
+  return json::parse(R"({
+    "name": "x",
+    "description": "test scene",
+    "particle_radius": 0.025,
+    "rest_density": 1000,
+    "gravity": [0, 0, -9.81],
+    "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+    "boundary": {"spacing": 1.0, "volume_scale": "calibrated", "clamp": true},
+    "fluid_blocks": [{"min": [0, 0, 0], "max": [0.5, 0.5, 0.5], "velocity": [0, 0, 0]}],
+    "solver": {
+      "method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
+      "min_density_iterations": 1, "max_density_iterations": 100,
+      "min_velocity_iterations": 1, "max_velocity_iterations": 100,
+      "epsilon": 1e-6, "kernel": "cubic", "viscosity": 1e-3,
+      "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2
+    },
+    "time": {"mode": "fixed", "dt": 0.005, "cfl_factor": 1.0, "dt_min": 1e-4, "duration": 3.0, "steps": 0},
+    "output": {"vtk_every": 0}
+  })");
+}
+
+dfpbf::Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
+  return dfpbf::parse_scene(j.dump(2), kOrigin, o);
+}
+
+// Runs `f`, expects a SceneError whose message starts with `origin` and holds every part.
+void expect_error(const std::function<void()>& f, const std::vector<std::string>& parts,
+                  const std::string& origin = kOrigin) {
+  try {
+    f();
+    ADD_FAILURE() << "no SceneError; expected one containing '" << parts.front() << "'";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(origin, 0), 0u) << "message does not start with " << origin << ": " << msg;
+    for (const std::string& p : parts) {
+      EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
+    }
+  }
+}
+
+void expect_json_error(const json& j, const std::vector<std::string>& parts,
+                       const std::vector<SceneOverride>& o = {}) {
+  expect_error([&] { parse(j, o); }, parts);
+}
+
+TEST(SceneEnums, NamesAndProperties) {
+  using dfpbf::Method;
+  EXPECT_STREQ(dfpbf::to_string(Method::pbf), "pbf");
+  EXPECT_STREQ(dfpbf::to_string(Method::rpbf), "rpbf");
+  EXPECT_STREQ(dfpbf::to_string(Method::dfpbf), "dfpbf");
+  EXPECT_STREQ(dfpbf::to_string(Method::rdfpbf), "rdfpbf");
+  EXPECT_STREQ(dfpbf::to_string(dfpbf::KernelKind::cubic), "cubic");
+  EXPECT_STREQ(dfpbf::to_string(dfpbf::KernelKind::poly6_spiky), "poly6_spiky");
+  EXPECT_STREQ(dfpbf::to_string(dfpbf::TimeStepMode::fixed), "fixed");
+  EXPECT_STREQ(dfpbf::to_string(dfpbf::TimeStepMode::cfl), "cfl");
+  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::pbf));
+  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::rpbf));
+  EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::dfpbf));
+  EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::rdfpbf));
+  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::pbf));
+  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::rpbf));
+  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::dfpbf));
+  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::rdfpbf));
+  EXPECT_EQ(dfpbf::default_omega(Method::pbf), 0.0);
+  EXPECT_EQ(dfpbf::default_omega(Method::dfpbf), 0.0);
+  EXPECT_EQ(dfpbf::default_omega(Method::rpbf), 0.1);
+  EXPECT_EQ(dfpbf::default_omega(Method::rdfpbf), 0.1);
+}
+
+TEST(SceneLoader, ReadsEveryKey) {
+  json j = base();
+  j["solver"]["method"] = "pbf";
+  j["solver"]["omega"] = 0.3;
+  j["solver"]["kernel"] = "poly6_spiky";
+  j["solver"]["scorr_k"] = 0.1;
+  j["time"]["mode"] = "cfl";
+  j["time"]["steps"] = 7;
+  j["output"]["vtk_every"] = 10;
+  j["gravity"] = {0, -1, -2};
+  j["fluid_blocks"][0]["velocity"] = {1, 2, 3};
+  j["boundary"]["spacing"] = 1.5;
+  j["boundary"]["volume_scale"] = 0.7;
+  j["boundary"]["clamp"] = false;
+  const dfpbf::Scene s = parse(j);
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.description, "test scene");
+  EXPECT_EQ(s.source_path, kOrigin);
+  EXPECT_EQ(s.particle_radius, 0.025);
+  EXPECT_EQ(s.rest_density, 1000.0);
+  EXPECT_EQ(s.gravity, glm::dvec3(0, -1, -2));
+  EXPECT_EQ(s.container.max, glm::dvec3(1, 1, 1));
+  EXPECT_EQ(s.boundary_spacing, 1.5);
+  EXPECT_FALSE(s.boundary_volume_calibrated);
+  EXPECT_EQ(s.boundary_volume_scale, 0.7);
+  EXPECT_FALSE(s.clamp_to_container);
+  ASSERT_EQ(s.fluid_blocks.size(), 1u);
+  EXPECT_EQ(s.fluid_blocks[0].box.max, glm::dvec3(0.5, 0.5, 0.5));
+  EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(s.solver.method, dfpbf::Method::pbf);
+  EXPECT_EQ(s.solver.omega, 0.3);
+  EXPECT_EQ(s.solver.density_error, 1e-4);
+  EXPECT_EQ(s.solver.divergence_error, 1e-3);
+  EXPECT_EQ(s.solver.min_density_iterations, 1);
+  EXPECT_EQ(s.solver.max_density_iterations, 100);
+  EXPECT_EQ(s.solver.min_velocity_iterations, 1);
+  EXPECT_EQ(s.solver.max_velocity_iterations, 100);
+  EXPECT_EQ(s.solver.epsilon, 1e-6);
+  EXPECT_EQ(s.solver.kernel, dfpbf::KernelKind::poly6_spiky);
+  EXPECT_EQ(s.solver.viscosity, 1e-3);
+  EXPECT_EQ(s.solver.scorr_k, 0.1);
+  EXPECT_EQ(s.solver.scorr_n, 4.0);
+  EXPECT_EQ(s.solver.scorr_dq, 0.2);
+  EXPECT_EQ(s.time.mode, dfpbf::TimeStepMode::cfl);
+  EXPECT_EQ(s.time.dt, 0.005);
+  EXPECT_EQ(s.time.cfl_factor, 1.0);
+  EXPECT_EQ(s.time.dt_min, 1e-4);
+  EXPECT_EQ(s.time.duration, 3.0);
+  EXPECT_EQ(s.time.steps, 7);
+  EXPECT_EQ(s.output.vtk_every, 10);
+}
+
+TEST(SceneLoader, DefaultsForOptionalKeys) {
+  json j = base();
+  for (const char* k : {"description", "rest_density", "gravity", "boundary", "output"}) j.erase(k);
+  j["fluid_blocks"][0].erase("velocity");
+  for (const char* k : {"cfl_factor", "dt_min", "duration", "steps"}) j["time"].erase(k);
+  const dfpbf::Scene s = parse(j);
+  EXPECT_EQ(s.description, "");
+  EXPECT_EQ(s.rest_density, 1000.0);
+  EXPECT_EQ(s.gravity, glm::dvec3(0, 0, -9.81));
+  EXPECT_EQ(s.boundary_spacing, 1.0);
+  EXPECT_TRUE(s.boundary_volume_calibrated);
+  EXPECT_TRUE(s.clamp_to_container);
+  EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(0.0));
+  EXPECT_EQ(s.time.cfl_factor, 1.0);
+  EXPECT_EQ(s.time.dt_min, 1e-4);
+  EXPECT_EQ(s.time.duration, 1.0);
+  EXPECT_EQ(s.time.steps, 0);
+  EXPECT_EQ(s.output.vtk_every, 0);
+  // A dt below the default lower clamp makes the default clamp dt itself.
+  j["time"]["dt"] = 5e-5;
+  EXPECT_EQ(parse(j).time.dt_min, 5e-5);
+}
+
+TEST(SceneLoader, MissingKey) {
+  json j = base();
+  j["solver"].erase("method");
+  expect_json_error(j, {"missing key 'solver.method'", "expected one of pbf, rpbf, dfpbf, rdfpbf"});
+  j = base();
+  j.erase("particle_radius");
+  expect_json_error(j, {"missing key 'particle_radius'", "expected a positive number"});
+  j = base();
+  j.erase("time");
+  expect_json_error(j, {"missing key 'time'", "expected an object"});
+  j = base();
+  j["time"].erase("dt");
+  expect_json_error(j, {"missing key 'time.dt'", "expected a positive number"});
+  j = base();
+  j.erase("fluid_blocks");
+  expect_json_error(j, {"missing key 'fluid_blocks'", "non-empty array"});
+  j = base();
+  j.erase("name");
+  expect_json_error(j, {"missing key 'name'", "expected a non-empty name"});
+}
+
+TEST(SceneLoader, EverySolverKeyIsRequired) {
+  for (const char* k : {"method", "omega", "density_error", "divergence_error",
+                        "min_density_iterations", "max_density_iterations",
+                        "min_velocity_iterations", "max_velocity_iterations", "epsilon", "kernel",
+                        "viscosity", "scorr_k", "scorr_n", "scorr_dq"}) {
+    json j = base();
+    j["solver"].erase(k);
+    expect_json_error(j, {"missing key 'solver." + std::string(k) + "'", "(expected "});
+  }
+}
+
+TEST(SceneLoader, MisspelledKeySuggestsTheNearest) {
+  json j = base();
+  j["solver"]["omgea"] = j["solver"]["omega"];
+  j["solver"].erase("omega");
+  expect_json_error(j, {"scenes/x.json: unknown key 'solver.omgea' (did you mean 'solver.omega'?)"});
+
+  j = base();
+  j["particle_raduis"] = 0.025;
+  j.erase("particle_radius");
+  expect_json_error(j, {"unknown key 'particle_raduis'", "did you mean 'particle_radius'?"});
+
+  j = base();
+  j["fluid_blocks"][0]["veloctiy"] = {0, 0, 0};
+  expect_json_error(j, {"unknown key 'fluid_blocks[0].veloctiy'", "did you mean 'fluid_blocks[0].velocity'?"});
+
+  // A key put at the wrong level points to where it belongs.
+  j = base();
+  j["dt"] = 0.01;
+  expect_json_error(j, {"unknown key 'dt'", "did you mean 'time.dt'?"});
+  j = base();
+  j["viscocity"] = 0.01;  // misspelled and misplaced
+  expect_json_error(j, {"unknown key 'viscocity'", "did you mean 'solver.viscosity'?"});
+}
+
+TEST(SceneLoader, UnknownKeyWithoutCloseNameHasNoSuggestion) {
+  json j = base();
+  j["time"]["zzzzzzzz"] = 1;
+  try {
+    parse(j);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scenes/x.json: unknown key 'time.zzzzzzzz'"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;
+  }
+}
+
+TEST(SceneLoader, WrongType) {
+  json j = base();
+  j["time"]["dt"] = "abc";
+  expect_json_error(j, {"scenes/x.json: key 'time.dt': expected a positive number, got \"abc\""});
+  j = base();
+  j["gravity"] = {0, 0};
+  expect_json_error(j, {"key 'gravity'", "expected an array of 3 numbers", "got [0,0]"});
+  j = base();
+  j["solver"] = 3;
+  expect_json_error(j, {"key 'solver'", "expected an object", "got 3"});
+  j = base();
+  j["solver"]["omega"] = "fast";
+  expect_json_error(j, {"key 'solver.omega'", "expected a number >= 0 or \"default\"", "got \"fast\""});
+  j = base();
+  j["solver"]["max_density_iterations"] = 1.5;
+  expect_json_error(j, {"key 'solver.max_density_iterations'", "expected an integer", "got 1.5"});
+  j = base();
+  j["solver"]["min_velocity_iterations"] = true;
+  expect_json_error(j, {"key 'solver.min_velocity_iterations'", "expected an integer >= 0", "got true"});
+  for (const json& bad : {json("calib"), json(0), json(-1)}) {
+    j = base();
+    j["boundary"]["volume_scale"] = bad;
+    expect_json_error(j, {"key 'boundary.volume_scale'", "expected a positive number or \"calibrated\"",
+                          "got " + bad.dump()});
+  }
+  j = base();
+  j["boundary"]["clamp"] = 1;
+  expect_json_error(j, {"key 'boundary.clamp'", "expected true or false", "got 1"});
+  // A whole number written as a float is that integer.
+  j = base();
+  j["solver"]["max_density_iterations"] = 50.0;
+  EXPECT_EQ(parse(j).solver.max_density_iterations, 50);
+}
+
+TEST(SceneLoader, NonPositiveRadius) {
+  for (double r : {0.0, -0.01}) {
+    json j = base();
+    j["particle_radius"] = r;
+    expect_json_error(j, {"key 'particle_radius'", "expected a positive number", "got " + json(r).dump()});
+  }
+}
+
+TEST(SceneLoader, NonPositiveDt) {
+  for (double dt : {0.0, -0.005}) {
+    json j = base();
+    j["time"]["dt"] = dt;
+    expect_json_error(j, {"key 'time.dt'", "expected a positive number", "got " + json(dt).dump()});
+  }
+  json j = base();
+  j["time"]["dt_min"] = 0.01;  // above dt
+  expect_json_error(j, {"key 'time.dt_min'", "<= time.dt (0.005)", "got 0.01"});
+}
+
+TEST(SceneLoader, RangesOfSolverValues) {
+  json j = base();
+  j["solver"]["scorr_dq"] = 1.0;
+  expect_json_error(j, {"key 'solver.scorr_dq'", "expected a number in (0, 1)", "got 1.0"});
+  j = base();
+  j["solver"]["min_density_iterations"] = 5;
+  j["solver"]["max_density_iterations"] = 3;
+  expect_json_error(j, {"key 'solver.max_density_iterations'",
+                        "expected an integer >= solver.min_density_iterations (5)", "got 3"});
+  j = base();
+  j["solver"]["min_density_iterations"] = 0;
+  expect_json_error(j, {"key 'solver.min_density_iterations'", "expected an integer >= 1", "got 0"});
+  j = base();
+  j["solver"]["viscosity"] = -1;
+  expect_json_error(j, {"key 'solver.viscosity'", "expected a number >= 0", "got -1"});
+  j = base();
+  j["solver"]["density_error"] = 0;
+  expect_json_error(j, {"key 'solver.density_error'", "expected a positive number", "got 0"});
+  j = base();
+  j["solver"]["min_velocity_iterations"] = 0;
+  j["solver"]["max_velocity_iterations"] = 0;  // no velocity iterations at all is allowed
+  EXPECT_EQ(parse(j).solver.max_velocity_iterations, 0);
+}
+
+TEST(SceneLoader, UnknownMethod) {
+  json j = base();
+  j["solver"]["method"] = "rdfbpf";
+  expect_json_error(j, {"key 'solver.method'", "expected one of pbf, rpbf, dfpbf, rdfpbf",
+                        "got \"rdfbpf\"", "did you mean 'rdfpbf'?"});
+  j = base();
+  j["solver"]["kernel"] = "gauss";
+  expect_json_error(j, {"key 'solver.kernel'", "expected one of cubic, poly6_spiky", "got \"gauss\""});
+  j = base();
+  j["time"]["mode"] = "adaptive";
+  expect_json_error(j, {"key 'time.mode'", "expected one of fixed, cfl", "got \"adaptive\""});
+}
+
+TEST(SceneLoader, BlockOutsideContainer) {
+  json j = base();
+  j["fluid_blocks"][0]["max"] = {1.5, 0.5, 0.5};
+  expect_json_error(j, {"key 'fluid_blocks[0]'", "expected a block inside the container [0, 0, 0]..[1, 1, 1]",
+                        "got [0, 0, 0]..[1.5, 0.5, 0.5]"});
+  j = base();
+  j["fluid_blocks"][0]["min"] = {-0.1, 0, 0};
+  expect_json_error(j, {"key 'fluid_blocks[0]'", "inside the container"});
+  // Touching the walls, even filling the container, is allowed.
+  j = base();
+  j["fluid_blocks"][0]["max"] = {1, 1, 1};
+  EXPECT_NO_THROW(parse(j));
+}
+
+TEST(SceneLoader, BadBoxes) {
+  json j = base();
+  j["container"]["max"] = {1, 0, 1};
+  expect_json_error(j, {"key 'container.max'", "greater than container.min [0, 0, 0] on every axis"});
+  j = base();
+  j["fluid_blocks"][0]["max"] = {0.5, 0, 0.5};
+  expect_json_error(j, {"key 'fluid_blocks[0].max'", "greater than fluid_blocks[0].min"});
+  j = base();
+  j["fluid_blocks"][0]["max"] = {0.5, 0.05, 0.5};  // one lattice spacing: no particle
+  expect_json_error(j, {"key 'fluid_blocks[0]'", "at least one particle", "2r = 0.05"});
+  j = base();
+  j["fluid_blocks"] = json::array();
+  expect_json_error(j, {"key 'fluid_blocks'", "expected a non-empty array", "got []"});
+  j = base();
+  j["fluid_blocks"].push_back({{"min", {0.4, 0.4, 0.4}}, {"max", {0.9, 0.9, 0.9}}});
+  expect_json_error(j, {"key 'fluid_blocks[1]'", "does not overlap fluid_blocks[0]"});
+  j = base();
+  j["fluid_blocks"].push_back({{"min", {0.5, 0, 0}}, {"max", {1, 1, 1}}});  // touching is fine
+  EXPECT_EQ(parse(j).fluid_blocks.size(), 2u);
+}
+
+TEST(SceneLoader, NameMustBeAPlainFolderName) {
+  for (const char* bad : {"", "../up", "a/b", ".hidden"}) {
+    json j = base();
+    j["name"] = bad;
+    expect_json_error(j, {"key 'name'", "expected a non-empty name"});
+  }
+  json j = base();
+  j["name"] = 7;
+  expect_json_error(j, {"key 'name'", "got 7"});
+}
+
+TEST(SceneLoader, NotJsonGivesLineAndColumn) {
+  const std::string text = "{\n  \"name\": \"x\",\n  \"particle_radius\": 0.025,,\n}\n";
+  expect_error([&] { dfpbf::parse_scene(text, kOrigin); },
+               {"scenes/x.json: not valid JSON at line 3, column 28", "syntax error"});
+  expect_error([&] { dfpbf::parse_scene("", kOrigin); }, {"not valid JSON at line 1"});
+  expect_error([&] { dfpbf::parse_scene("{\n\"a\": 1", kOrigin); }, {"not valid JSON at line 2"});
+}
+
+// Our line and column (computed from the error's byte offset) agree with nlohmann's own count.
+TEST(SceneLoader, NotJsonPositionAgreesWithTheParser) {
+  for (const std::string text : {"{\n  \"a\": [1, 2,\n\n   }", "{\"a\":\n", "\n\n  x", "{\"a\": 1}\n,"}) {
+    std::string theirs;
+    try {
+      const json parsed = json::parse(text);
+      (void)parsed;
+    } catch (const json::parse_error& e) {
+      theirs = e.what();
+    }
+    ASSERT_FALSE(theirs.empty()) << text;
+    const std::size_t at = theirs.find("line ");
+    const std::string position = theirs.substr(at, theirs.find(':', at) - at);  // "line L, column C"
+    expect_error([&] { dfpbf::parse_scene(text, kOrigin); }, {"not valid JSON at " + position + ":"});
+  }
+  // A number too large for a double is not a syntax error, but still named as unreadable.
+  expect_error([] { dfpbf::parse_scene("{\"particle_radius\": 1e999}", kOrigin); },
+               {"scenes/x.json: not valid JSON", "1e999"});
+}
+
+TEST(SceneLoader, TopLevelMustBeAnObject) {
+  expect_error([] { dfpbf::parse_scene("[1, 2]", kOrigin); },
+               {"expected a JSON object at the top level", "got [1,2]"});
+}
+
+TEST(SceneLoader, DuplicateKey) {
+  std::string text = base().dump(2);
+  text.insert(text.find("\"time\""), "\"time\": {\"mode\": \"cfl\"},\n");
+  expect_error([&] { dfpbf::parse_scene(text, kOrigin); }, {"key 'time' appears twice"});
+  json j = base();
+  std::string t2 = j.dump();
+  t2.insert(t2.find("\"min\""), "\"min\": [0, 0, 0], ");  // the container's first key
+  expect_error([&] { dfpbf::parse_scene(t2, kOrigin); }, {"key 'container.min' appears twice"});
+}
+
+TEST(SceneLoader, SeveralErrorsAtOnce) {
+  json j = base();
+  j["time"]["dt"] = -1;
+  j["solver"]["kernel"] = "x";
+  try {
+    parse(j);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scenes/x.json: key 'time.dt'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("scenes/x.json: key 'solver.kernel'"), std::string::npos) << msg;
+  }
+}
+
+TEST(SceneLoader, MissingFile) {
+  const std::string path = "/nonexistent-dfpbf-dir/scene.json";
+  expect_error([&] { dfpbf::load_scene(path); }, {path, "cannot open"}, path);
+  expect_error([] { dfpbf::load_scene(DFPBF_SOURCE_DIR "/scenes"); }, {"is a directory"},
+               DFPBF_SOURCE_DIR "/scenes");
+}
+
+TEST(SceneLoader, SourcePathIsThePathGiven) {
+  const std::string path = DFPBF_SOURCE_DIR "/scenes/default.json";
+  EXPECT_EQ(dfpbf::load_scene(path).source_path, path);
+}
+
+TEST(SceneOverrides, ParseOverride) {
+  SceneOverride o = dfpbf::parse_override("a.b=1");
+  EXPECT_EQ(o.key, "a.b");
+  EXPECT_EQ(o.value, "1");
+  o = dfpbf::parse_override("name=a=b");  // the first '=' splits
+  EXPECT_EQ(o.key, "name");
+  EXPECT_EQ(o.value, "a=b");
+  o = dfpbf::parse_override("description=");
+  EXPECT_EQ(o.value, "");
+}
+
+TEST(SceneOverrides, BadSyntax) {
+  expect_error([] { dfpbf::parse_override("solver.omega"); }, {"--set 'solver.omega'", "expected KEY=VALUE"},
+               "--set");
+  expect_error([] { dfpbf::parse_override("=0.2"); }, {"--set '=0.2'", "key before '=' is empty"}, "--set");
+  expect_error([] { dfpbf::parse_override(""); }, {"expected KEY=VALUE"}, "--set");
+}
+
+TEST(SceneOverrides, BadKey) {
+  expect_json_error(base(), {"scenes/x.json: unknown key 'solver.omgea' given with --set solver.omgea=0.2",
+                             "did you mean 'solver.omega'?"},
+                    {{"solver.omgea", "0.2"}});
+  expect_json_error(base(), {"unknown key 'gravity.x'", "--set", "takes one whole value"}, {{"gravity.x", "1"}});
+  expect_json_error(base(), {"unknown key 'fluid_blocks.first'", "--set", "as in fluid_blocks.0.min"},
+                    {{"fluid_blocks.first", "1"}});
+  expect_json_error(base(), {"key 'fluid_blocks.3'", "--set", "has 1 element(s)"}, {{"fluid_blocks.3.min", "[0,0,0]"}});
+  expect_json_error(base(), {"key 'time..dt'", "--set", "empty part"}, {{"time..dt", "1"}});
+  expect_json_error(base(), {"key 'fluid_blocks.99999999999999999999'", "has 1 element(s)"},
+                    {{"fluid_blocks.99999999999999999999.min", "[0,0,0]"}});
+}
+
+TEST(SceneOverrides, ChangeValues) {
+  const dfpbf::Scene s = parse(base(), {{"time.dt", "0.002"},
+                                        {"gravity", "[0, 0, -1]"},
+                                        {"solver.kernel", "poly6_spiky"},  // bare word: a string
+                                        {"solver.max_density_iterations", "7"},
+                                        {"name", "123"},                  // string key: the text
+                                        {"fluid_blocks.0.velocity", "[1, 0, 0]"},
+                                        {"output.vtk_every", "5"}});
+  EXPECT_EQ(s.time.dt, 0.002);
+  EXPECT_EQ(s.gravity, glm::dvec3(0, 0, -1));
+  EXPECT_EQ(s.solver.kernel, dfpbf::KernelKind::poly6_spiky);
+  EXPECT_EQ(s.solver.max_density_iterations, 7);
+  EXPECT_EQ(s.name, "123");
+  EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(1, 0, 0));
+  EXPECT_EQ(s.output.vtk_every, 5);
+  const dfpbf::Scene g = parse(base(), {{"boundary.volume_scale", "0.5"}});
+  EXPECT_FALSE(g.boundary_volume_calibrated);
+  EXPECT_EQ(g.boundary_volume_scale, 0.5);
+  json k = base();
+  k["boundary"]["volume_scale"] = 0.5;
+  EXPECT_TRUE(parse(k, {{"boundary.volume_scale", "calibrated"}}).boundary_volume_calibrated);
+  EXPECT_FALSE(parse(base(), {{"boundary.clamp", "false"}}).clamp_to_container);
+  // Later overrides win; a section the file leaves out is created.
+  json j = base();
+  j.erase("output");
+  const dfpbf::Scene t = parse(j, {{"time.dt", "0.002"}, {"time.dt", "0.003"}, {"output.vtk_every", "2"}});
+  EXPECT_EQ(t.time.dt, 0.003);
+  EXPECT_EQ(t.output.vtk_every, 2);
+}
+
+TEST(SceneOverrides, BadValueSaysItCameFromSet) {
+  expect_json_error(base(), {"key 'time.dt': expected a positive number, got \"abc\"", "--set time.dt=abc"},
+                    {{"time.dt", "abc"}});
+  expect_json_error(base(), {"unknown key 'time.dtt'", "did you mean 'time.dt'?", "--set time="},
+                    {{"time", R"({"mode": "fixed", "dtt": 1})"}});
+  // A value that does not read as JSON is a string, even one that nearly does.
+  expect_json_error(base(), {"key 'time.dt'", "got \"1e999\"", "--set time.dt=1e999"}, {{"time.dt", "1e999"}});
+}
+
+TEST(SceneOverrides, DefaultOmegaFollowsTheMethod) {
+  EXPECT_EQ(parse(base()).solver.omega, 0.1);  // rdfpbf
+  EXPECT_EQ(parse(base(), {{"solver.method", "dfpbf"}}).solver.omega, 0.0);
+  EXPECT_EQ(parse(base(), {{"solver.method", "pbf"}}).solver.omega, 0.0);
+  EXPECT_EQ(parse(base(), {{"solver.method", "rpbf"}}).solver.omega, 0.1);
+  EXPECT_EQ(parse(base(), {{"solver.method", "dfpbf"}, {"solver.omega", "0.3"}}).solver.omega, 0.3);
+  json j = base();
+  j["solver"]["omega"] = 0.25;
+  EXPECT_EQ(parse(j, {{"solver.omega", "default"}, {"solver.method", "pbf"}}).solver.omega, 0.0);
+}
+
+// The shipped scenes: each loads, and its particle counts are those docs/scenes.md lists.
+TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
+  const std::map<std::string, std::size_t> fluid = {
+      {"dam_break_19k", 19305}, {"dam_break_35k", 34749}, {"dam_break_58k", 57915},
+      {"dam_break_73k", 73359}, {"dam_break_67k", 67081}, {"default", 8664},
+      {"resting_column", 245}};
+  const std::map<std::string, std::size_t> boundary = {
+      {"dam_break_19k", 172802}, {"dam_break_35k", 172802}, {"dam_break_58k", 172802},
+      {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24802},
+      {"resting_column", 2050}};
+  std::size_t seen = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(DFPBF_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string stem = entry.path().stem().string();
+    SCOPED_TRACE(stem);
+    ASSERT_TRUE(fluid.count(stem)) << "a new scene file: add its particle counts here and in docs/scenes.md";
+    const dfpbf::Scene s = dfpbf::load_scene(entry.path().string());
+    EXPECT_EQ(s.name, stem);
+    const dfpbf::InitialState st = dfpbf::sample_scene(s);
+    EXPECT_EQ(st.fluid_positions.size(), fluid.at(stem));
+    EXPECT_EQ(st.fluid_velocities.size(), fluid.at(stem));
+    EXPECT_EQ(st.boundary_positions.size(), boundary.at(stem));
+    // The settings every shipped scene shares (docs/scenes.md).
+    EXPECT_EQ(s.solver.method, dfpbf::Method::rdfpbf);
+    EXPECT_EQ(s.solver.omega, 0.1);
+    EXPECT_EQ(s.time.mode, dfpbf::TimeStepMode::fixed);
+    EXPECT_EQ(s.time.dt, 0.005);
+    EXPECT_TRUE(s.boundary_volume_calibrated);
+    EXPECT_TRUE(s.clamp_to_container);
+    ++seen;
+  }
+  EXPECT_EQ(seen, fluid.size());
+}
+
+// docs/scenes.md: a boundary spacing of 1.28 r comes near the paper's 106.2k boundary particles.
+TEST(SceneFiles, CoarserBoundaryNearThePapersCount) {
+  const dfpbf::Scene s = dfpbf::load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_35k.json",
+                                           {{"boundary.spacing", "1.28"}});
+  EXPECT_EQ(dfpbf::sample_scene(s).boundary_positions.size(), 105846u);
+}
+
+TEST(SceneFiles, DamBreakBlocksSitAtTheCentreOfTheFloor) {
+  for (const char* n : {"dam_break_19k", "dam_break_35k", "dam_break_58k", "dam_break_73k"}) {
+    SCOPED_TRACE(n);
+    const dfpbf::Scene s = dfpbf::load_scene(std::string(DFPBF_SOURCE_DIR "/scenes/") + n + ".json");
+    ASSERT_EQ(s.fluid_blocks.size(), 1u);
+    const dfpbf::Box& b = s.fluid_blocks[0].box;
+    EXPECT_NEAR(b.min.x + b.max.x, s.container.min.x + s.container.max.x, 1e-12);
+    EXPECT_NEAR(b.min.y + b.max.y, s.container.min.y + s.container.max.y, 1e-12);
+    EXPECT_EQ(b.min.z, s.container.min.z);
+    EXPECT_NEAR(b.max.x - b.min.x, 5.0, 1e-12);
+    EXPECT_NEAR(b.max.z - b.min.z, 2.0, 1e-12);
+    EXPECT_EQ(s.container.max, glm::dvec3(6, 3, 4));
+    EXPECT_EQ(s.particle_radius, 0.025);
+  }
+}
+
+}  // namespace

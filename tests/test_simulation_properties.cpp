@@ -1,0 +1,218 @@
+// Physical and numerical properties of whole runs on the CPU backend: a resting column stays
+// at rest, a dam break stays in its closed box, the solvers meet their stop criteria, rDFPBF
+// needs fewer density iterations than DFPBF (Table 1), and runs repeat bit for bit whatever
+// the number of threads.
+#include "engine_test_support.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace dfpbf;
+
+namespace {
+
+// A classic dam break against the x = 0 wall: about 2k particles.
+Scene small_dam_break(Method method) {
+  Scene s = test::box_scene({1.2, 0.3, 0.8}, {0.0, 0.0, 0.0}, {0.45, 0.3, 0.5}, 0.015, method);
+  s.solver.viscosity = 1e-4;
+  return s;
+}
+
+struct RunStats {
+  double mean_density_iterations = 0.0;
+  double mean_velocity_iterations = 0.0;
+  std::vector<StepReport> reports;
+};
+
+RunStats run_steps(Simulation& sim, int steps) {
+  RunStats st;
+  for (int i = 0; i < steps; ++i) {
+    st.reports.push_back(sim.step());
+    st.mean_density_iterations += st.reports.back().density_iterations;
+    st.mean_velocity_iterations += st.reports.back().velocity_iterations;
+  }
+  st.mean_density_iterations /= steps;
+  st.mean_velocity_iterations /= steps;
+  return st;
+}
+
+std::vector<Vec3> positions_by_id(Backend& b) {
+  std::vector<Vec3> x, v, out;
+  std::vector<uint32_t> id;
+  b.download(x, v, id);
+  out.resize(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) out[id[k]] = x[k];
+  return out;
+}
+
+TEST(EngineSimulation, RestingColumnStaysAtRest) {
+  // A column filling its box's floor. The cubic start lattice is not an equilibrium of a fluid
+  // held by density constraints alone (the free surface compacts, and layers next to walls and
+  // edges rearrange), so the column first settles with strong viscosity; it is then restarted at
+  // rest with the ordinary viscosity. What must hold from there: no flow builds up (the mean
+  // speed stays at a few cm/s, against the 0.05 m/s that gravity adds in every step), the
+  // column does not sink or rise, no particle travels farther than three radii, and every step
+  // meets the density error eta.
+  Scene s = test::box_scene({0.5, 0.5, 0.7}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.4}, 0.025, Method::rdfpbf);
+  s.solver.viscosity = 2e-2;
+  Simulation settle = test::make_simulation(s);
+  run_steps(settle, 300);
+  InitialState settled;
+  settled.fluid_positions = test::to_dvec3s(positions_by_id(settle.backend()));
+  settled.fluid_velocities.assign(settled.fluid_positions.size(), glm::dvec3(0.0));
+  settled.boundary_positions = sample_scene(s).boundary_positions;
+  const auto mean_height = [](const std::vector<glm::dvec3>& x) {
+    double z = 0.0;
+    for (const auto& p : x) z += p.z;
+    return z / static_cast<double>(x.size());
+  };
+
+  s.solver.viscosity = 1e-3;
+  Simulation sim(s, test::make_cpu_backend(s, settled));
+  double worst_mean_speed = 0.0;
+  for (int step = 0; step < 200; ++step) {
+    const StepReport r = sim.step();
+    EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
+    EXPECT_LT(r.velocity_max, 0.3) << "step " << r.step;
+    std::vector<Vec3> x, v;
+    std::vector<uint32_t> id;
+    sim.backend().download(x, v, id);
+    double mean_speed = 0.0;
+    for (const Vec3& u : v) mean_speed += length(u);
+    worst_mean_speed = std::max(worst_mean_speed, mean_speed / static_cast<double>(v.size()));
+  }
+  EXPECT_LT(worst_mean_speed, 0.06);
+  const std::vector<glm::dvec3> end = test::to_dvec3s(positions_by_id(sim.backend()));
+  EXPECT_NEAR(mean_height(end), mean_height(settled.fluid_positions), 0.1 * s.particle_radius);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < end.size(); ++i) {
+    const glm::dvec3 d = end[i] - settled.fluid_positions[i];
+    worst = std::max(worst, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+  }
+  EXPECT_LT(worst, 3.0 * s.particle_radius) << "particles of a resting column should not wander";
+}
+
+TEST(EngineSimulation, DamBreakStaysInsideTheClosedBoxAndMeetsEta) {
+  const Scene s = small_dam_break(Method::rdfpbf);
+  Simulation sim = test::make_simulation(s);
+  double vmax = 0.0;
+  for (int step = 0; step < 300; ++step) {
+    const StepReport r = sim.step();
+    vmax = std::max(vmax, r.velocity_max);
+    if (r.density_iterations < s.solver.max_density_iterations) {
+      EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
+    }
+    if (r.velocity_iterations < s.solver.max_velocity_iterations) {
+      EXPECT_LE(r.divergence_error, s.solver.divergence_error) << "step " << r.step;
+    }
+    if (step % 10 == 9) {
+      for (const Vec3& p : positions_by_id(sim.backend())) {
+        ASSERT_TRUE(p.x >= 0.0f && p.y >= 0.0f && p.z >= 0.0f && p.x <= 1.2f && p.y <= 0.3f && p.z <= 0.8f)
+            << "particle outside the box at step " << r.step << ": " << p.x << ", " << p.y << ", " << p.z;
+      }
+    }
+  }
+  EXPECT_GT(vmax, 1.0) << "the dam should have broken";
+}
+
+TEST(EngineSimulation, DivergenceSolverLowersTheDivergenceError) {
+  const Scene s = small_dam_break(Method::dfpbf);
+  Simulation sim = test::make_simulation(s);
+  run_steps(sim, 60);  // the wave is running
+  Backend& b = sim.backend();
+  const float dt = 0.005f;
+  b.predict(dt);
+  ASSERT_FALSE(b.build_neighbourhoods().found);
+  b.compute_alpha();
+  for (int i = 0; i < 5; ++i) b.density_iteration(0.0f);
+  b.update_velocities(dt);
+  const double first = b.velocity_iteration(dt, 0.0f);
+  double last = first;
+  for (int i = 0; i < 6; ++i) last = b.velocity_iteration(dt, 0.0f);
+  EXPECT_GT(first, 0.0);
+  EXPECT_LT(last, 0.5 * first);
+}
+
+TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
+  Scene s = small_dam_break(Method::dfpbf);
+  s.solver.max_density_iterations = 1000;
+  s.solver.density_error = 1e-5;  // 0.001 %, the tighter column of Table 1
+  Simulation sim = test::make_simulation(s);
+  for (int step = 0; step < 120; ++step) {
+    const StepReport r = sim.step();
+    ASSERT_LT(r.density_iterations, 1000) << "step " << r.step;
+    EXPECT_LE(r.density_error, 1e-5) << "step " << r.step;
+  }
+}
+
+TEST(EngineSimulation, RelaxedDfpbfNeedsFewerDensityIterationsThanDfpbf) {
+  // Table 1's trend: the relaxation factor omega = 0.1 speeds up the density solver.
+  Simulation plain = test::make_simulation(small_dam_break(Method::dfpbf));
+  Simulation relaxed = test::make_simulation(small_dam_break(Method::rdfpbf));
+  const RunStats a = run_steps(plain, 200);
+  const RunStats b = run_steps(relaxed, 200);
+  RecordProperty("dfpbf_density_iterations", std::to_string(a.mean_density_iterations));
+  RecordProperty("rdfpbf_density_iterations", std::to_string(b.mean_density_iterations));
+  EXPECT_LT(b.mean_density_iterations, a.mean_density_iterations)
+      << "dfpbf " << a.mean_density_iterations << ", rdfpbf " << b.mean_density_iterations;
+}
+
+TEST(EngineSimulation, RunsRepeatBitForBitWhateverTheThreadCount) {
+  const Scene s = small_dam_break(Method::rdfpbf);
+  const int threads_before = omp_get_max_threads();
+  std::vector<std::vector<Vec3>> results;
+  std::vector<std::vector<StepReport>> reports;
+  for (int threads : {1, 3, 3}) {
+    omp_set_num_threads(threads);
+    Simulation sim = test::make_simulation(s);
+    reports.push_back(run_steps(sim, 80).reports);
+    results.push_back(positions_by_id(sim.backend()));
+  }
+  omp_set_num_threads(threads_before);
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    ASSERT_EQ(results[k].size(), results[0].size());
+    EXPECT_EQ(0, std::memcmp(results[k].data(), results[0].data(), results[0].size() * sizeof(Vec3)))
+        << "run " << k << " differs from the single-threaded run";
+    for (std::size_t i = 0; i < reports[0].size(); ++i) {
+      EXPECT_EQ(reports[k][i].density_iterations, reports[0][i].density_iterations);
+      EXPECT_EQ(reports[k][i].density_error, reports[0][i].density_error);
+    }
+  }
+}
+
+TEST(EngineSimulation, EscapingParticleIsReportedWithStepAndId) {
+  const Scene s = small_dam_break(Method::rdfpbf);
+  InitialState st = sample_scene(s);
+  st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);  // 2 m in one step: out of the box
+  Simulation sim(s, test::make_cpu_backend(s, st));
+  try {
+    sim.step();
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("step 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("particle 17"), std::string::npos) << m;
+    EXPECT_NE(m.find("left the domain"), std::string::npos) << m;
+  }
+}
+
+TEST(EngineSimulation, NanIsReportedWithStepAndId) {
+  const Scene s = small_dam_break(Method::rdfpbf);
+  InitialState st = sample_scene(s);
+  st.fluid_velocities[5] = glm::dvec3(std::nan(""), 0.0, 0.0);
+  Simulation sim(s, test::make_cpu_backend(s, st));
+  try {
+    sim.step();
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("step 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("particle 5"), std::string::npos) << m;
+    EXPECT_NE(m.find("NaN"), std::string::npos) << m;
+  }
+}
+
+}  // namespace

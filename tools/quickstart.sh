@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The quick start: installs the Debian packages, builds, and runs the default scene
+# (a small dam break) on the CPU backend into out/default/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/install-deps.sh
+tools/build.sh
+./build/dfpbf run scenes/default.json --out out/default
