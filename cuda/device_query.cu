@@ -16,8 +16,9 @@ GpuQuery query_gpus() {
   GpuQuery q;
   q.built_with_cuda = true;
   int runtime = 0, driver = 0;
-  cudaRuntimeGetVersion(&runtime);
-  cudaDriverGetVersion(&driver);
+  // Both only read version numbers; on failure they stay 0 and the text says so.
+  if (cudaRuntimeGetVersion(&runtime) != cudaSuccess) runtime = 0;
+  if (cudaDriverGetVersion(&driver) != cudaSuccess) driver = 0;
   q.runtime = "CUDA runtime " + version_string(runtime) +
               (driver > 0 ? ", driver " + version_string(driver) : ", no CUDA driver");
   int count = 0;
@@ -29,7 +30,10 @@ GpuQuery query_gpus() {
   }
   for (int i = 0; i < count; ++i) {
     cudaDeviceProp p{};
-    if (cudaGetDeviceProperties(&p, i) != cudaSuccess) continue;
+    if (cudaGetDeviceProperties(&p, i) != cudaSuccess) {
+      cudaGetLastError();
+      continue;
+    }
     GpuDevice d;
     d.index = i;
     d.name = p.name;
@@ -39,6 +43,9 @@ GpuQuery query_gpus() {
     if (cudaSetDevice(i) == cudaSuccess) {
       size_t free_b = 0, total_b = 0;
       if (cudaMemGetInfo(&free_b, &total_b) == cudaSuccess) d.free_memory = free_b;
+      else cudaGetLastError();
+    } else {
+      cudaGetLastError();
     }
     q.devices.push_back(d);
   }

@@ -87,13 +87,16 @@ int bench_command(const BenchOptions& o) {
   const std::filesystem::path csv_path(csv);
   if (csv_path.has_parent_path()) std::filesystem::create_directories(csv_path.parent_path());
   const std::string partial = csv + ".partial";
+  // The backend's description holds commas ("cpu (OpenMP, 2 threads)"): keep the CSV plain.
+  std::string csv_backend = backend_name;
+  for (char& c : csv_backend) if (c == ',') c = ';';
   {
     std::ofstream f(partial);
     if (!f) throw std::runtime_error("cannot write " + partial);
     f << "scene,backend,method,fluid_particles,boundary_particles,steps,phase,median_ms,mean_ms,"
          "mean_density_iterations,mean_velocity_iterations\n";
     for (const Row& r : rows) {
-      f << scene.name << ',' << '"' << backend_name << '"' << ',' << to_string(scene.solver.method) << ','
+      f << scene.name << ',' << csv_backend << ',' << to_string(scene.solver.method) << ','
         << initial.fluid_positions.size() << ',' << boundary_count << ',' << steps << ',' << r.name << ','
         << median(*r.values) << ',' << mean(*r.values) << ',' << mean(density_it) << ',' << mean(velocity_it) << '\n';
     }
