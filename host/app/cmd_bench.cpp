@@ -1,7 +1,6 @@
 // dfpbf bench: the median time of each phase over many steps, after a warm-up, and a CSV row
 // per phase. Speed is measured here, never asserted in tests.
 #include "app/commands.h"
-#include "engine/backend_factory.h"
 #include "engine/simulation.h"
 #include "scene/sampling.h"
 
@@ -27,12 +26,12 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
-  const Scene scene = load_scene_with_options(o.scene);
-  const InitialState initial = sample_scene(scene);
-  BackendChoice choice = make_backend(o.scene.backend, scene, initial);
-  const std::string backend_name = choice.backend->name();
-  const uint32_t boundary_count = choice.backend->boundary_count();
-  Simulation sim(scene, std::move(choice.backend));
+  PreparedRun prepared = prepare_run(o.scene);
+  const Scene& scene = prepared.scene;
+  const InitialState& initial = prepared.initial;
+  const std::string& backend_name = prepared.backend_name;
+  const uint32_t boundary_count = prepared.boundary_count;
+  Simulation& sim = *prepared.sim;
   const long steps = sim.planned_steps() > 0 ? sim.planned_steps() : 50;
 
   std::printf("dfpbf bench: scene '%s', %zu fluid + %u boundary particles, method %s, backend %s\n",

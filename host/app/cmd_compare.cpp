@@ -2,7 +2,6 @@
 // initial state, step by step. Exits 1 when a position difference passes the tolerance.
 #include "app/commands.h"
 #include "app/comparison.h"
-#include "engine/backend_factory.h"
 #include "engine/simulation.h"
 #include "reference/reference_solver.h"
 #include "scene/sampling.h"
@@ -12,11 +11,11 @@
 namespace dfpbf::app {
 
 int compare_command(const CompareOptions& o) {
-  const Scene scene = load_scene_with_options(o.scene);
-  const InitialState initial = sample_scene(scene);
-  BackendChoice choice = make_backend(o.scene.backend, scene, initial);
-  const std::string backend_name = choice.backend->name();
-  Simulation sim(scene, std::move(choice.backend));
+  PreparedRun prepared = prepare_run(o.scene);
+  const Scene& scene = prepared.scene;
+  const InitialState& initial = prepared.initial;
+  const std::string& backend_name = prepared.backend_name;
+  Simulation& sim = *prepared.sim;
   reference::ReferenceSolver ref(scene, initial);
   const double tolerance = o.tolerance_radii * scene.particle_radius;
 

@@ -3,7 +3,6 @@
 // metrics.csv.partial and no run.json, so nothing looks finished that is not.
 #include "app/commands.h"
 #include "app/progress.h"
-#include "engine/backend_factory.h"
 #include "engine/simulation.h"
 #include "io/metrics_writer.h"
 #include "io/output_dir.h"
@@ -43,12 +42,12 @@ void write_particles_vtk(Backend& b, const std::string& path) {
 }  // namespace
 
 int run_command(const RunOptions& o) {
-  const Scene scene = load_scene_with_options(o.scene);
-  const InitialState initial = sample_scene(scene);
-  BackendChoice choice = make_backend(o.scene.backend, scene, initial);
-  const std::string backend_name = choice.backend->name();
-  const uint32_t boundary_count = choice.backend->boundary_count();
-  Simulation sim(scene, std::move(choice.backend));
+  PreparedRun prepared = prepare_run(o.scene);
+  const Scene& scene = prepared.scene;
+  const InitialState& initial = prepared.initial;
+  const std::string& backend_name = prepared.backend_name;
+  const uint32_t boundary_count = prepared.boundary_count;
+  Simulation& sim = *prepared.sim;
   const int vtk_every = o.vtk_every >= 0 ? o.vtk_every : scene.output.vtk_every;
 
   const std::string dir = o.out_dir.empty() ? "out/" + scene.name : o.out_dir;
@@ -60,7 +59,7 @@ int run_command(const RunOptions& o) {
   std::printf("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g), dt %s %g s\n",
               initial.fluid_positions.size(), boundary_count, scene.particle_radius,
               to_string(scene.solver.method), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
-  std::printf("  backend: %s\n  %s\n  output: %s\n", backend_name.c_str(), choice.note.c_str(), dir.c_str());
+  std::printf("  backend: %s\n  %s\n  output: %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str());
   std::fflush(stdout);
 
   g_interrupted = false;

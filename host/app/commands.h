@@ -1,9 +1,12 @@
 // The subcommands of the dfpbf program. Each returns the process exit code.
 #pragma once
 
+#include "engine/simulation.h"
+#include "scene/sampling.h"
 #include "scene/scene.h"
 #include "scene/scene_loader.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,17 @@ struct SceneOptions {
 
 // Loads the scene with every command-line override applied (throws SceneError).
 Scene load_scene_with_options(const SceneOptions& o);
+
+// A scene loaded, sampled and handed to the backend asked for: what every command starts from.
+struct PreparedRun {
+  Scene scene;
+  InitialState initial;
+  std::string backend_name;
+  std::string backend_note;
+  uint32_t boundary_count = 0;
+  std::unique_ptr<Simulation> sim;
+};
+PreparedRun prepare_run(const SceneOptions& o);
 
 struct RunOptions {
   SceneOptions scene;

@@ -1,5 +1,9 @@
 #include "app/commands.h"
 
+#include "engine/backend_factory.h"
+
+#include <cstdio>
+
 namespace dfpbf::app {
 
 Scene load_scene_with_options(const SceneOptions& o) {
@@ -16,6 +20,18 @@ Scene load_scene_with_options(const SceneOptions& o) {
   }
   for (const std::string& s : o.sets) overrides.push_back(parse_override(s));
   return load_scene(o.scene_path, overrides);
+}
+
+PreparedRun prepare_run(const SceneOptions& o) {
+  PreparedRun r;
+  r.scene = load_scene_with_options(o);
+  r.initial = sample_scene(r.scene);
+  BackendChoice choice = make_backend(o.backend, r.scene, r.initial);
+  r.backend_name = choice.backend->name();
+  r.backend_note = choice.note;
+  r.boundary_count = choice.backend->boundary_count();
+  r.sim = std::make_unique<Simulation>(r.scene, std::move(choice.backend));
+  return r;
 }
 
 }  // namespace dfpbf::app

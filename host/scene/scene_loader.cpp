@@ -632,20 +632,23 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   const auto method = rd.choice(s, p, "method", names_of({"pbf", "rpbf", "dfpbf", "rdfpbf"}));
   if (method) out.method = static_cast<Method>(*method);
 
-  // omega: a number, or "default" for the method's own value, resolved here, after the
-  // overrides, so that --set solver.method=dfpbf on a scene with "default" gives 0.
-  const std::string omega_expect = "a number >= 0 or \"default\"";
-  if (const json* w = Reader::member(s, "omega")) {
-    if (w->is_string() && w->get<std::string>() == "default") {
-      if (method) out.omega = default_omega(out.method);
+  // omega and epsilon: a number, or "default" for the method's own value, resolved here, after
+  // the overrides, so that --set solver.method=dfpbf on a scene with "default" gives omega 0.
+  const auto number_or_default = [&](const char* key, const std::string& expect, double (*fallback)(Method),
+                                     double& target) {
+    const std::string path = p + "." + key;
+    const json* w = Reader::member(s, key);
+    if (!w) {
+      rd.missing(path, expect);
+    } else if (w->is_string() && w->get<std::string>() == "default") {
+      if (method) target = fallback(out.method);
     } else if (w->is_number() && std::isfinite(w->get<double>()) && w->get<double>() >= 0.0) {
-      out.omega = w->get<double>();
+      target = w->get<double>();
     } else {
-      rd.fail("solver.omega", omega_expect, *w);
+      rd.fail(path, expect, *w);
     }
-  } else {
-    rd.missing("solver.omega", omega_expect);
-  }
+  };
+  number_or_default("omega", "a number >= 0 or \"default\"", default_omega, out.omega);
 
   if (auto v = rd.number(s, p, "density_error", positive())) out.density_error = *v;
   if (auto v = rd.number(s, p, "divergence_error", positive())) out.divergence_error = *v;
@@ -670,19 +673,7 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
     out.max_velocity_iterations = *v;
   }
 
-  // epsilon: a number (in units of D0, docs/physics.md), or "default" for the method's own.
-  const std::string epsilon_expect = "a number >= 0 (in units of D0) or \"default\"";
-  if (const json* e = Reader::member(s, "epsilon")) {
-    if (e->is_string() && e->get<std::string>() == "default") {
-      if (method) out.epsilon = default_epsilon(out.method);
-    } else if (e->is_number() && std::isfinite(e->get<double>()) && e->get<double>() >= 0.0) {
-      out.epsilon = e->get<double>();
-    } else {
-      rd.fail("solver.epsilon", epsilon_expect, *e);
-    }
-  } else {
-    rd.missing("solver.epsilon", epsilon_expect);
-  }
+  number_or_default("epsilon", "a number >= 0 (in units of D0) or \"default\"", default_epsilon, out.epsilon);
   if (auto v = rd.choice(s, p, "kernel", names_of({"cubic", "poly6_spiky"}))) {
     out.kernel = static_cast<KernelKind>(*v);
   }
