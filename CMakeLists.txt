@@ -6,6 +6,7 @@ project(dfpbf VERSION 0.1.0 LANGUAGES CXX)
 set(DFPBF_CUDA AUTO CACHE STRING "Build the CUDA parts: AUTO, ON or OFF")
 set_property(CACHE DFPBF_CUDA PROPERTY STRINGS AUTO ON OFF)
 option(DFPBF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DFPBF_CUDA_DEBUG "Synchronise and check after every kernel launch" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -67,11 +68,14 @@ add_library(dfpbf_engine STATIC
 target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
-  add_library(dfpbf_cuda STATIC cuda/device_query.cu)
-  target_include_directories(dfpbf_cuda PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(dfpbf_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda -lineinfo>)
-  target_link_libraries(dfpbf_cuda PUBLIC CUDA::cudart)
-  target_link_libraries(dfpbf_engine PUBLIC dfpbf_cuda)
+  # The CUDA backend is part of the engine library: it uses the engine's host-side grid set-up,
+  # and the engine's factory creates it.
+  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu)
+  target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
+  if(DFPBF_CUDA_DEBUG)
+    target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)
+  endif()
+  target_link_libraries(dfpbf_engine PUBLIC CUDA::cudart)
   target_compile_definitions(dfpbf_engine PUBLIC DFPBF_HAVE_CUDA=1)
 endif()
 

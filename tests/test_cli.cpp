@@ -1,5 +1,7 @@
 // The dfpbf program end to end: exit codes, messages that name the file and key, and outputs
 // that exist only for finished runs.
+#include "engine/device_query.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -176,6 +178,7 @@ TEST(Cli, BenchPrintsPhasesAndWritesCsv) {
 }
 
 TEST(Cli, CudaBackendWithoutUsableGpuFailsClearly) {
+  if (!dfpbf::query_gpus().devices.empty()) GTEST_SKIP() << "a GPU is usable here";
   TempDir t;
   write(t / "tiny.json", tiny_scene());
   const Result r = run_dfpbf("run " + t / "tiny.json" + " --backend cuda --quiet --out " + t / "out");

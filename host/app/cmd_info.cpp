@@ -16,7 +16,7 @@ int info_command() {
   if (!q.built_with_cuda) {
     std::printf("  cuda  not built: %s\n", q.error.c_str());
   } else {
-    std::printf("  cuda  CUDA parts compiled (%s); the CUDA solver backend is not part of this version yet\n",
+    std::printf("  cuda  built (%s)\n",
                 q.runtime.c_str());
     if (q.devices.empty()) std::printf("        %s\n", q.error.c_str());
     for (const GpuDevice& d : q.devices)

@@ -1,6 +1,7 @@
 #include "engine/backend_factory.h"
 
 #include "engine/cpu_backend.h"
+#include "engine/cuda_backend.h"
 #include "engine/device_query.h"
 #include "engine/simulation.h"
 
@@ -31,19 +32,24 @@ std::unique_ptr<Backend> make_cpu(const Scene& scene, const InitialState& initia
 
 BackendChoice make_backend(const std::string& which, const Scene& scene, const InitialState& initial) {
   if (which == "cpu") return {make_cpu(scene, initial), "cpu backend, as asked"};
-  if (which == "cuda") {
-    const GpuQuery q = query_gpus();
-    if (!q.built_with_cuda) throw BackendError("--backend cuda: " + q.error + "; use --backend cpu");
-    if (q.devices.empty()) throw BackendError("--backend cuda: " + q.error + "; use --backend cpu");
-    throw BackendError("--backend cuda: the CUDA solver backend is not part of this version yet (GPU found: " +
-                       q.devices.front().name + "); use --backend cpu");
+  if (which != "cuda" && which != "auto") throw BackendError("--backend: expected auto, cpu or cuda, got '" + which + "'");
+  const GpuQuery q = query_gpus();
+  if (q.devices.empty()) {
+    if (which == "cuda") throw BackendError("--backend cuda: " + q.error + "; use --backend cpu");
+    return {make_cpu(scene, initial), "cpu backend (auto: " + q.error + ")"};
   }
-  if (which == "auto") {
-    const GpuQuery q = query_gpus();
-    std::string why = q.devices.empty() ? q.error : "the CUDA solver backend is not part of this version yet";
-    return {make_cpu(scene, initial), "cpu backend (auto: " + why + ")"};
+#if defined(DFPBF_HAVE_CUDA)
+  try {
+    auto b = make_cuda_backend(make_engine_config(scene), to_vec3s(initial.fluid_positions),
+                               to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions), 0);
+    return {std::move(b), which == "cuda" ? "cuda backend, as asked" : "cuda backend (auto: a usable GPU was found)"};
+  } catch (const std::runtime_error& e) {
+    if (which == "cuda") throw BackendError(e.what());
+    return {make_cpu(scene, initial), std::string("cpu backend (auto: the GPU could not take the run: ") + e.what() + ")"};
   }
-  throw BackendError("--backend: expected auto, cpu or cuda, got '" + which + "'");
+#else
+  throw BackendError("--backend cuda: this build has no CUDA parts");
+#endif
 }
 
 }  // namespace dfpbf

@@ -36,6 +36,14 @@ class CpuBackend final : public Backend {
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override;
   void download_densities(std::vector<float>& density_ratio) override;
+  void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
+                                std::vector<uint32_t>& boundary_offsets,
+                                std::vector<uint32_t>& boundary_indices) override {
+    fluid_offsets = fluid_offsets_;
+    fluid_indices = fluid_indices_;
+    boundary_offsets = boundary_offsets_;
+    boundary_indices = boundary_indices_;
+  }
 
   // Direct access for the tests that feed the engine and the reference the same inputs.
   std::vector<Vec3>& positions() { return x_; }

@@ -1,0 +1,91 @@
+#include "cuda/counting_sort_grid.cuh"
+
+#include <cub/device/device_scan.cuh>
+
+namespace dfpbf {
+
+namespace {
+
+constexpr int kThreads = 256;
+inline unsigned blocks_for(uint32_t n) { return (n + kThreads - 1) / kThreads; }
+
+__global__ void cell_keys_kernel(GridGeometry g, const Vec3* x, uint32_t n, uint32_t* keys, uint32_t* rank,
+                                 uint32_t* counts, uint32_t* outside) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const uint32_t key = g.key_of(x[i]);
+  keys[i] = key;
+  if (key >= g.cell_count()) {
+    atomicMin(outside, i);
+    rank[i] = 0;
+    return;
+  }
+  rank[i] = atomicAdd(&counts[key], 1u);
+}
+
+__global__ void scatter_kernel(const uint32_t* keys, const uint32_t* rank, const uint32_t* cell_start, uint32_t n,
+                               uint32_t cells, uint32_t* permutation) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const uint32_t key = keys[i];
+  if (key >= cells) return;
+  permutation[cell_start[key] + rank[i]] = i;
+}
+
+// Insertion sort of each cell's slice by old index: cells hold a few dozen particles at most,
+// and their order after the atomics is nearly sorted already only by chance.
+__global__ void order_cells_kernel(const uint32_t* cell_start, uint32_t cells, uint32_t* permutation) {
+  const uint32_t c = blockIdx.x * blockDim.x + threadIdx.x;
+  if (c >= cells) return;
+  const uint32_t begin = cell_start[c], end = cell_start[c + 1];
+  for (uint32_t a = begin + 1; a < end; ++a) {
+    const uint32_t v = permutation[a];
+    uint32_t b = a;
+    while (b > begin && permutation[b - 1] > v) {
+      permutation[b] = permutation[b - 1];
+      --b;
+    }
+    permutation[b] = v;
+  }
+}
+
+}  // namespace
+
+void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positions, uint32_t n,
+                               uint32_t* outside_index, cudaStream_t stream) {
+  cells_ = geometry.cell_count();
+  keys_.grow(n);
+  rank_.grow(n);
+  permutation_.grow(n);
+  counts_.grow(cells_ + 1);
+  cell_start_.grow(cells_ + 1);
+  DFPBF_CUDA_CHECK(cudaMemsetAsync(counts_.data(), 0, (cells_ + 1) * sizeof(uint32_t), stream));
+  DFPBF_CUDA_CHECK(cudaMemsetAsync(outside_index, 0xff, sizeof(uint32_t), stream));
+  if (n > 0) {
+    cell_keys_kernel<<<blocks_for(n), kThreads, 0, stream>>>(geometry, positions, n, keys_.data(), rank_.data(),
+                                                             counts_.data(), outside_index);
+    DFPBF_CUDA_LAUNCHED("cell_keys_kernel");
+  }
+  // counts has one spare zero at the end, so the scan's last entry is the total.
+  std::size_t temp = 0;
+  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, counts_.data(), cell_start_.data(),
+                                                 static_cast<int>(cells_ + 1), stream));
+  if (temp > scan_temp_.size()) scan_temp_.grow(temp);
+  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, counts_.data(), cell_start_.data(),
+                                                 static_cast<int>(cells_ + 1), stream));
+  if (n > 0) {
+    scatter_kernel<<<blocks_for(n), kThreads, 0, stream>>>(keys_.data(), rank_.data(), cell_start_.data(), n, cells_,
+                                                           permutation_.data());
+    DFPBF_CUDA_LAUNCHED("scatter_kernel");
+    order_cells_kernel<<<blocks_for(cells_), kThreads, 0, stream>>>(cell_start_.data(), cells_,
+                                                                    permutation_.data());
+    DFPBF_CUDA_LAUNCHED("order_cells_kernel");
+  }
+}
+
+std::size_t CountingSortGridGpu::bytes() const {
+  return keys_.bytes() + rank_.bytes() + permutation_.bytes() + counts_.bytes() + cell_start_.bytes() +
+         scan_temp_.bytes();
+}
+
+}  // namespace dfpbf

@@ -1,0 +1,533 @@
+// The CUDA backend: particle state lives on the GPU for the whole run; every kernel is a thin
+// wrapper around the per-particle functions of cuda/physics/ (the CPU backend runs the same
+// ones). The host reads back only what the algorithm needs: a sum and a maximum per solver
+// iteration for the stop rules, the neighbour-list length once a step, and the output asked for.
+#include "engine/cuda_backend.h"
+
+#include "cuda/core/cuda_check.cuh"
+#include "cuda/core/device_buffer.cuh"
+#include "cuda/counting_sort_grid.cuh"
+#include "cuda/ordered_reduction.cuh"
+#include "cuda/physics/artificial_viscosity.cuh"
+#include "cuda/physics/boundary_volume.cuh"
+#include "cuda/physics/container_clamp.cuh"
+#include "cuda/physics/density_constraint.cuh"
+#include "cuda/physics/divergence_constraint.cuh"
+#include "cuda/physics/time_integration.cuh"
+#include "engine/counting_sort_grid_cpu.h"
+
+#include <cub/device/device_scan.cuh>
+
+#include <string>
+
+namespace dfpbf {
+
+__global__ void reduce_partials_kernel(const SumMaxD* partial, int n, SumMaxD* total) {
+  double sum = 0.0, max = -1e300;
+  for (int k = threadIdx.x; k < n; k += blockDim.x) {
+    sum += partial[k].sum;
+    max = partial[k].max > max ? partial[k].max : max;
+  }
+  block_reduce_store(sum, max, total);
+}
+
+namespace {
+
+constexpr int kThreads = kReduceThreads;
+inline unsigned blocks_for(uint32_t n) { return (n + kThreads - 1) / kThreads; }
+constexpr uint32_t kNone = 0xffffffffu;
+// Must match the CPU backend: cells a hair wider than h (see cpu_backend.cpp) and two margin cells.
+constexpr float kCellOverSupport = 1.0f + 1e-4f;
+constexpr int kGridMarginCells = 2;
+
+// ---- kernels: each one thread per particle around one per-particle function ----
+
+__global__ void predict_kernel(Vec3* v, const Vec3* x, Vec3* xp, uint32_t n, Vec3 g, float dt) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) predict_position(v[i], x[i], xp[i], g, dt);
+}
+
+template <class T>
+__global__ void gather_kernel(const uint32_t* perm, const T* in, T* out, uint32_t n) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) out[i] = in[perm[i]];
+}
+
+__global__ void count_neighbours_kernel(GridView fluid, GridView boundary, uint32_t n, float h2, uint32_t* fluid_count,
+                                        uint32_t* boundary_count) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i > n) return;
+  if (i == n) {  // the spare last entry, so that the scan's last value is the total
+    fluid_count[n] = 0;
+    boundary_count[n] = 0;
+    return;
+  }
+  const Vec3 p = fluid.x[i];
+  uint32_t cf = 0, cb = 0;
+  for_each_point_near(fluid, p, h2, [&](uint32_t j) { cf += (j != i); });
+  for_each_point_near(boundary, p, h2, [&](uint32_t) { ++cb; });
+  fluid_count[i] = cf;
+  boundary_count[i] = cb;
+}
+
+__global__ void fill_neighbours_kernel(GridView fluid, GridView boundary, uint32_t n, float h2,
+                                       const uint32_t* fluid_offsets, uint32_t* fluid_indices,
+                                       const uint32_t* boundary_offsets, uint32_t* boundary_indices) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const Vec3 p = fluid.x[i];
+  uint32_t kf = fluid_offsets[i], kb = boundary_offsets[i];
+  for_each_point_near(fluid, p, h2, [&](uint32_t j) {
+    if (j != i) fluid_indices[kf++] = j;
+  });
+  for_each_point_near(boundary, p, h2, [&](uint32_t b) { boundary_indices[kb++] = b; });
+}
+
+__global__ void alpha_kernel(Neighbourhood nb, uint32_t n, float eps, float* alpha) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) alpha[i] = alpha_factor(i, nb, eps);
+}
+
+// Algorithm A1 lines 4-7, with the block's share of the error (sum of max(C, 0), max rho).
+__global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequality, bool recompute_alpha, float eps,
+                                      float* alpha, float* lambda, float* density, SumMaxD* partial) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  double err = 0.0, rmax = -1e300;
+  if (i < n) {
+    const float rho = density_ratio(i, nb);
+    if (recompute_alpha) alpha[i] = alpha_factor(i, nb, eps);
+    const float c = rho - 1.0f;
+    density[i] = rho;
+    lambda[i] = constraint_lambda(c, alpha[i], inequality);
+    err = c > 0.0f ? c : 0.0f;
+    rmax = rho;
+  }
+  block_reduce_store(err, rmax, partial);
+}
+
+__global__ void correction_kernel(Neighbourhood nb, uint32_t n, const float* lambda, TensileCorrection scorr,
+                                  Vec3* delta) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) delta[i] = constraint_correction(i, nb, lambda, scorr);
+}
+
+// Line 11: x* += (1 + omega) dx (eq. 13), with the container's collision response.
+__global__ void apply_position_kernel(Vec3* xp, const Vec3* delta, uint32_t n, float scale, ContainerClamp clamp) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) xp[i] = clamp_to_container(xp[i] + scale * delta[i], clamp);
+}
+
+__global__ void add_scaled_kernel(Vec3* target, const Vec3* delta, uint32_t n, float scale) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) target[i] += scale * delta[i];
+}
+
+__global__ void velocity_update_kernel(const Vec3* x, const Vec3* xp, Vec3* v, uint32_t n, float inv_dt) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) v[i] = velocity_from_positions(x[i], xp[i], inv_dt);
+}
+
+__global__ void viscosity_kernel(Neighbourhood nb, uint32_t n, const Vec3* v, const float* density, float dt, float nu,
+                                 Vec3* delta) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) delta[i] = viscosity_delta(i, nb, v, density, dt, nu);
+}
+
+// Algorithm A2: C^v (eq. 14) and lambda^v (eq. 19) with the step's alpha.
+__global__ void divergence_lambda_kernel(Neighbourhood nb, uint32_t n, const Vec3* v, const float* alpha, float* lambda,
+                                         float* divergence, SumMaxD* partial) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  double err = 0.0;
+  if (i < n) {
+    const float cv = velocity_divergence(i, nb, v);
+    divergence[i] = cv;
+    lambda[i] = constraint_lambda(cv, alpha[i], true);
+    err = cv > 0.0f ? cv : 0.0f;
+  }
+  block_reduce_store(err, 0.0, partial);
+}
+
+// Step 9's checks: the largest speed, and the first particle (in grid order) that is not finite
+// or outside the domain.
+__global__ void finish_kernel(const Vec3* x, const Vec3* v, uint32_t n, Vec3 lo, Vec3 hi, SumMaxD* partial,
+                              uint32_t* fault) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  double speed = 0.0;
+  if (i < n) {
+    const Vec3 p = x[i], u = v[i];
+    const bool ok = is_finite(p) && is_finite(u) && p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x &&
+                    p.y <= hi.y && p.z <= hi.z;
+    if (!ok) atomicMin(fault, i);
+    speed = length(u);
+  }
+  block_reduce_store(0.0, speed, partial);
+}
+
+}  // namespace
+
+std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, double neighbours,
+                                      double boundary_neighbours) {
+  const double per_fluid = 5 * sizeof(Vec3)            // x, x*, v, delta, gather scratch
+                           + 2 * sizeof(uint32_t)      // id and its scratch
+                           + 4 * sizeof(float)         // alpha, lambda, density, divergence
+                           + 3 * sizeof(uint32_t)      // keys, rank, permutation
+                           + 4 * sizeof(uint32_t)      // neighbour counts and offsets
+                           + 1.3 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
+  const double per_boundary = sizeof(Vec3) + sizeof(float);
+  const double per_cell = 4 * sizeof(uint32_t);
+  return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
+}
+
+class CudaBackend final : public Backend {
+ public:
+  CudaBackend(const EngineConfig& config, const std::vector<Vec3>& fluid_x, const std::vector<Vec3>& fluid_v,
+              const std::vector<Vec3>& boundary_x, int device)
+      : config_(config),
+        geometry_(make_grid_geometry(config.container_min, config.container_max, config.kernel.h * kCellOverSupport,
+                                     kGridMarginCells)),
+        n_(static_cast<uint32_t>(fluid_x.size())) {
+    DFPBF_CUDA_CHECK(cudaSetDevice(device));
+    cudaDeviceProp prop{};
+    DFPBF_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
+    device_name_ = prop.name;
+    // Refuse a run that cannot fit, with the numbers.
+    std::size_t free_b = 0, total_b = 0;
+    DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
+    const std::size_t need = cuda_backend_bytes_needed(fluid_x.size(), boundary_x.size(), geometry_.cell_count());
+    if (need > free_b) {
+      throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
+                               " MiB of device memory and " + device_name_ + " has " + std::to_string(free_b >> 20) +
+                               " MiB free (" + std::to_string(fluid_x.size()) + " fluid, " +
+                               std::to_string(boundary_x.size()) + " boundary particles)");
+    }
+    DFPBF_CUDA_CHECK(cudaStreamCreate(&stream_));
+    for (auto& e : begin_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
+    for (auto& e : end_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
+    DFPBF_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_scalars_), sizeof(HostScalars)));
+
+    // Boundary particles never move: sort and weigh them once, on the host, with the same code
+    // as the CPU backend, and upload the result.
+    CountingSortGridCpu boundary_grid;
+    if (boundary_grid.sort(geometry_, boundary_x) >= 0) throw std::runtime_error("a boundary particle lies outside the grid");
+    std::vector<Vec3> bx;
+    gather(boundary_grid.permutation(), boundary_x, bx);
+    const std::vector<uint32_t>& bstart = boundary_grid.cell_start();
+    std::vector<float> bvol(bx.size());
+    const GridView bview{geometry_, bx.data(), bstart.data()};
+    for (std::size_t b = 0; b < bx.size(); ++b)
+      bvol[b] = config_.boundary_volume_scale * boundary_volume(static_cast<uint32_t>(b), bview, config_.kernel);
+    upload(bx_, bx);
+    upload(bvol_, bvol);
+    upload(boundary_cell_start_, bstart);
+    boundary_count_ = static_cast<uint32_t>(bx.size());
+
+    upload(x_, fluid_x);
+    std::vector<Vec3> v = fluid_v;
+    if (v.size() != fluid_x.size()) v.assign(fluid_x.size(), Vec3{0, 0, 0});
+    upload(v_, v);
+    upload(xp_, fluid_x);
+    std::vector<uint32_t> id(n_);
+    for (uint32_t i = 0; i < n_; ++i) id[i] = i;
+    upload(id_, id);
+    for (auto* b : {&delta_, &scratch_}) b->resize(n_);
+    for (auto* b : {&alpha_, &lambda_, &density_, &divergence_}) b->resize(n_);
+    scratch_id_.resize(n_);
+    fluid_count_.resize(n_ + 1);
+    boundary_count_n_.resize(n_ + 1);
+    fluid_offsets_.resize(n_ + 1);
+    boundary_offsets_.resize(n_ + 1);
+    partial_.resize(blocks_for(n_) + 1);
+    total_.resize(1);
+    fault_.resize(1);
+    std::vector<float> ones(n_, 1.0f);
+    upload(density_, ones);
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+  }
+
+  ~CudaBackend() override {
+    // Nothing to report from a destructor; the calls cannot fail for valid handles.
+    cudaStreamSynchronize(stream_);
+    for (auto& e : begin_) cudaEventDestroy(e);
+    for (auto& e : end_) cudaEventDestroy(e);
+    if (host_scalars_) cudaFreeHost(host_scalars_);
+    cudaStreamDestroy(stream_);
+  }
+
+  std::string name() const override { return "cuda (" + device_name_ + ")"; }
+  uint32_t fluid_count() const override { return n_; }
+  uint32_t boundary_count() const override { return boundary_count_; }
+
+  void predict(float dt) override {
+    if (n_ == 0) return;
+    predict_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), x_.data(), xp_.data(), n_, config_.gravity, dt);
+    DFPBF_CUDA_LAUNCHED("predict_kernel");
+  }
+
+  ParticleFault build_neighbourhoods() override {
+    ParticleFault fault;
+    grid_.sort(geometry_, xp_.data(), n_, fault_.data(), stream_);
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->fault, fault_.data(), sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    if (host_scalars_->fault != kNone) return describe_fault(host_scalars_->fault, xp_);
+    reorder(x_);
+    reorder(xp_);
+    reorder(v_);
+    const uint32_t* perm = grid_.permutation();
+    if (n_ > 0) {
+      gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, id_.data(), scratch_id_.data(), n_);
+      DFPBF_CUDA_LAUNCHED("gather_kernel<id>");
+      id_.swap(scratch_id_);
+    }
+    const GridView fluid{geometry_, xp_.data(), grid_.cell_start()};
+    const GridView boundary{geometry_, bx_.data(), boundary_cell_start_.data()};
+    count_neighbours_kernel<<<blocks_for(n_ + 1), kThreads, 0, stream_>>>(fluid, boundary, n_, config_.kernel.h2,
+                                                                          fluid_count_.data(), boundary_count_n_.data());
+    DFPBF_CUDA_LAUNCHED("count_neighbours_kernel");
+    scan(fluid_count_, fluid_offsets_);
+    scan(boundary_count_n_, boundary_offsets_);
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->fluid_total, fluid_offsets_.data() + n_, sizeof(uint32_t),
+                                     cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->boundary_total, boundary_offsets_.data() + n_, sizeof(uint32_t),
+                                     cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    fluid_indices_.grow(host_scalars_->fluid_total);
+    boundary_indices_.grow(host_scalars_->boundary_total);
+    if (n_ > 0) {
+      fill_neighbours_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(fluid, boundary, n_, config_.kernel.h2,
+                                                                       fluid_offsets_.data(), fluid_indices_.data(),
+                                                                       boundary_offsets_.data(), boundary_indices_.data());
+      DFPBF_CUDA_LAUNCHED("fill_neighbours_kernel");
+    }
+    return fault;
+  }
+
+  void compute_alpha() override {
+    if (n_ == 0) return;
+    alpha_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(neighbourhood(), n_, config_.epsilon, alpha_.data());
+    DFPBF_CUDA_LAUNCHED("alpha_kernel");
+  }
+
+  DensityIterationResult density_iteration(float omega) override {
+    if (n_ == 0) return {0.0, 1.0};
+    const Neighbourhood nb = neighbourhood();
+    density_lambda_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, config_.inequality, config_.recompute_alpha,
+                                                                    config_.epsilon, alpha_.data(), lambda_.data(),
+                                                                    density_.data(), partial_.data());
+    DFPBF_CUDA_LAUNCHED("density_lambda_kernel");
+    reduce_to_host();
+    TensileCorrection scorr{0.0f, 1.0f, 0.0f};
+    if (config_.scorr_k > 0.0f) {
+      const float dq = config_.scorr_dq * config_.kernel.h;
+      scorr = TensileCorrection{config_.scorr_k, config_.scorr_n, 1.0f / config_.kernel.w(dq * dq)};
+    }
+    correction_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), scorr, delta_.data());
+    DFPBF_CUDA_LAUNCHED("correction_kernel");
+    apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
+                                                                    config_.clamp);
+    DFPBF_CUDA_LAUNCHED("apply_position_kernel");
+    // The error was copied behind the density kernel; the corrections run while we wait.
+    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
+    return DensityIterationResult{host_scalars_->total.sum / n_, host_scalars_->total.max};
+  }
+
+  void update_velocities(float dt) override {
+    if (n_ == 0) return;
+    velocity_update_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(x_.data(), xp_.data(), v_.data(), n_, 1.0f / dt);
+    DFPBF_CUDA_LAUNCHED("velocity_update_kernel");
+  }
+
+  void apply_viscosity(float dt, float nu) override {
+    if (n_ == 0) return;
+    viscosity_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(neighbourhood(), n_, v_.data(), density_.data(), dt, nu,
+                                                               delta_.data());
+    DFPBF_CUDA_LAUNCHED("viscosity_kernel");
+    add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f);
+    DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
+  }
+
+  double velocity_iteration(float dt, float omega) override {
+    if (n_ == 0) return 0.0;
+    const Neighbourhood nb = neighbourhood();
+    divergence_lambda_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, v_.data(), alpha_.data(), lambda_.data(),
+                                                                       divergence_.data(), partial_.data());
+    DFPBF_CUDA_LAUNCHED("divergence_lambda_kernel");
+    reduce_to_host();
+    const TensileCorrection none{0.0f, 1.0f, 0.0f};
+    correction_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), none, delta_.data());
+    DFPBF_CUDA_LAUNCHED("correction_kernel");
+    add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f + omega);
+    DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
+    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
+    return static_cast<double>(dt) * host_scalars_->total.sum / n_;
+  }
+
+  FinishResult finish_step() override {
+    x_.swap(xp_);
+    FinishResult r{0.0, ParticleFault{}};
+    if (n_ == 0) return r;
+    const float m = config_.domain_margin;
+    DFPBF_CUDA_CHECK(cudaMemsetAsync(fault_.data(), 0xff, sizeof(uint32_t), stream_));
+    finish_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(x_.data(), v_.data(), n_, config_.container_min - Vec3{m, m, m},
+                                                            config_.container_max + Vec3{m, m, m}, partial_.data(),
+                                                            fault_.data());
+    DFPBF_CUDA_LAUNCHED("finish_kernel");
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->fault, fault_.data(), sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
+    reduce_to_host();
+    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
+    r.velocity_max = host_scalars_->total.max;
+    if (host_scalars_->fault != kNone) r.fault = describe_fault(host_scalars_->fault, x_);
+    return r;
+  }
+
+  double max_speed() override {
+    if (n_ == 0) return 0.0;
+    // The finish kernel with an infinite box computes the largest speed and finds no fault.
+    const float inf = 3.0e38f;
+    DFPBF_CUDA_CHECK(cudaMemsetAsync(fault_.data(), 0xff, sizeof(uint32_t), stream_));
+    finish_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(x_.data(), v_.data(), n_, Vec3{-inf, -inf, -inf},
+                                                            Vec3{inf, inf, inf}, partial_.data(), fault_.data());
+    DFPBF_CUDA_LAUNCHED("finish_kernel");
+    reduce_to_host();
+    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
+    return host_scalars_->total.max;
+  }
+
+  // One begin/end event pair a phase; the times are read once a step, in take_phase_times(), so
+  // timing adds no synchronisation inside the step.
+  void phase_begin(Phase p) override {
+    const int k = static_cast<int>(p);
+    DFPBF_CUDA_CHECK(cudaEventRecord(begin_[k], stream_));
+    recorded_[k] = true;
+  }
+  void phase_end(Phase p) override { DFPBF_CUDA_CHECK(cudaEventRecord(end_[static_cast<int>(p)], stream_)); }
+  std::array<double, kPhaseCount> take_phase_times() override {
+    std::array<double, kPhaseCount> t{};
+    for (int k = 0; k < kPhaseCount; ++k) {
+      if (!recorded_[k]) continue;
+      DFPBF_CUDA_CHECK(cudaEventSynchronize(end_[k]));
+      float ms = 0.0f;
+      DFPBF_CUDA_CHECK(cudaEventElapsedTime(&ms, begin_[k], end_[k]));
+      t[k] = ms;
+      recorded_[k] = false;
+    }
+    return t;
+  }
+
+  void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override {
+    x.resize(n_);
+    v.resize(n_);
+    id.resize(n_);
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(x.data(), x_.data(), n_ * sizeof(Vec3), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(v.data(), v_.data(), n_ * sizeof(Vec3), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(id.data(), id_.data(), n_ * sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+  }
+  void download_densities(std::vector<float>& rho) override {
+    rho.resize(n_);
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(rho.data(), density_.data(), n_ * sizeof(float), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+  }
+
+  void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
+                                std::vector<uint32_t>& boundary_offsets,
+                                std::vector<uint32_t>& boundary_indices) override {
+    copy_back(fluid_offsets_, n_ + 1, fluid_offsets);
+    copy_back(boundary_offsets_, n_ + 1, boundary_offsets);
+    copy_back(fluid_indices_, fluid_offsets.empty() ? 0 : fluid_offsets.back(), fluid_indices);
+    copy_back(boundary_indices_, boundary_offsets.empty() ? 0 : boundary_offsets.back(), boundary_indices);
+  }
+
+ private:
+  static void copy_back(const DeviceBuffer<uint32_t>& src, std::size_t n, std::vector<uint32_t>& dst) {
+    dst.resize(n);
+    if (n > 0) DFPBF_CUDA_CHECK(cudaMemcpy(dst.data(), src.data(), n * sizeof(uint32_t), cudaMemcpyDeviceToHost));
+  }
+
+  struct HostScalars {
+    SumMaxD total;
+    uint32_t fault;
+    uint32_t fluid_total;
+    uint32_t boundary_total;
+  };
+
+  template <class T>
+  void upload(DeviceBuffer<T>& dst, const std::vector<T>& src) {
+    dst.resize(src.size());
+    if (!src.empty())
+      DFPBF_CUDA_CHECK(cudaMemcpyAsync(dst.data(), src.data(), src.size() * sizeof(T), cudaMemcpyHostToDevice, stream_));
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+  }
+
+  void reorder(DeviceBuffer<Vec3>& a) {
+    if (n_ == 0) return;
+    gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(grid_.permutation(), a.data(), scratch_.data(), n_);
+    DFPBF_CUDA_LAUNCHED("gather_kernel<Vec3>");
+    a.swap(scratch_);
+  }
+
+  void scan(DeviceBuffer<uint32_t>& counts, DeviceBuffer<uint32_t>& offsets) {
+    std::size_t temp = 0;
+    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, counts.data(), offsets.data(), static_cast<int>(n_ + 1), stream_));
+    if (temp > scan_temp_.size()) scan_temp_.grow(temp);
+    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, counts.data(), offsets.data(),
+                                                   static_cast<int>(n_ + 1), stream_));
+  }
+
+  // Reduces partial_ into total_ and starts its copy to the host; reduced_ marks its arrival.
+  void reduce_to_host() {
+    if (!reduced_) DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&reduced_, cudaEventDisableTiming));
+    reduce_partials_kernel<<<1, kThreads, 0, stream_>>>(partial_.data(), static_cast<int>(blocks_for(n_)), total_.data());
+    DFPBF_CUDA_LAUNCHED("reduce_partials_kernel");
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->total, total_.data(), sizeof(SumMaxD), cudaMemcpyDeviceToHost, stream_));
+    DFPBF_CUDA_CHECK(cudaEventRecord(reduced_, stream_));
+  }
+
+  ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions) {
+    ParticleFault f;
+    f.found = true;
+    DFPBF_CUDA_CHECK(cudaMemcpy(&f.position, positions.data() + slot, sizeof(Vec3), cudaMemcpyDeviceToHost));
+    DFPBF_CUDA_CHECK(cudaMemcpy(&f.velocity, v_.data() + slot, sizeof(Vec3), cudaMemcpyDeviceToHost));
+    DFPBF_CUDA_CHECK(cudaMemcpy(&f.id, id_.data() + slot, sizeof(uint32_t), cudaMemcpyDeviceToHost));
+    f.not_finite = !is_finite(f.position) || !is_finite(f.velocity);
+    return f;
+  }
+
+  Neighbourhood neighbourhood() {
+    Neighbourhood nb{};
+    nb.x = xp_.data();
+    nb.fluid = NeighbourList{fluid_offsets_.data(), fluid_indices_.data()};
+    nb.boundary_x = bx_.data();
+    nb.boundary_volume = bvol_.data();
+    nb.boundary = NeighbourList{boundary_offsets_.data(), boundary_indices_.data()};
+    nb.volume = config_.fluid_volume;
+    nb.kernel = config_.kernel;
+    return nb;
+  }
+
+  EngineConfig config_;
+  GridGeometry geometry_;
+  uint32_t n_ = 0, boundary_count_ = 0;
+  std::string device_name_;
+  cudaStream_t stream_ = nullptr;
+  cudaEvent_t reduced_ = nullptr;
+  std::array<cudaEvent_t, kPhaseCount> begin_{}, end_{};
+  std::array<bool, kPhaseCount> recorded_{};
+  HostScalars* host_scalars_ = nullptr;
+  CountingSortGridGpu grid_;
+  DeviceBuffer<Vec3> x_, xp_, v_, delta_, scratch_, bx_;
+  DeviceBuffer<uint32_t> id_, scratch_id_, boundary_cell_start_;
+  DeviceBuffer<float> alpha_, lambda_, density_, divergence_, bvol_;
+  DeviceBuffer<uint32_t> fluid_count_, boundary_count_n_, fluid_offsets_, boundary_offsets_, fluid_indices_,
+      boundary_indices_;
+  DeviceBuffer<unsigned char> scan_temp_;
+  DeviceBuffer<SumMaxD> partial_, total_;
+  DeviceBuffer<uint32_t> fault_;
+};
+
+std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const std::vector<Vec3>& fluid_x,
+                                           const std::vector<Vec3>& fluid_v, const std::vector<Vec3>& boundary_x,
+                                           int device) {
+  return std::make_unique<CudaBackend>(config, fluid_x, fluid_v, boundary_x, device);
+}
+
+}  // namespace dfpbf

@@ -1,0 +1,24 @@
+// The CUDA backend, seen from host code: a factory and a memory estimate, no CUDA types. The
+// implementation (cuda/cuda_backend.cu) runs the same per-particle functions as the CPU backend.
+#pragma once
+
+#include "engine/backend.h"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace dfpbf {
+
+// Device bytes a run of this size needs (neighbour lists at `neighbours` fluid and
+// `boundary_neighbours` boundary entries a particle, with the lists' growth slack).
+std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells,
+                                      double neighbours = 45.0, double boundary_neighbours = 25.0);
+
+// Throws std::runtime_error (CUDA failures, too little device memory: how much was needed and
+// how much was free) when it cannot run.
+std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const std::vector<Vec3>& fluid_x,
+                                           const std::vector<Vec3>& fluid_v, const std::vector<Vec3>& boundary_x,
+                                           int device = 0);
+
+}  // namespace dfpbf

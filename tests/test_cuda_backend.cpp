@@ -1,0 +1,228 @@
+// The CUDA backend against the CPU backend and the reference. These run where a CUDA device
+// is usable (the GPU machine, tools/gpu-check.sh) and report skipped everywhere else.
+#include "engine/backend_factory.h"
+#include "engine/device_query.h"
+#include "engine_test_support.h"
+#include "reference/reference_solver.h"
+
+#if defined(DFPBF_HAVE_CUDA)
+#include "engine/cuda_backend.h"
+#endif
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace dfpbf;
+
+namespace {
+
+#if defined(DFPBF_HAVE_CUDA)
+bool gpu_usable(std::string* why) {
+  const GpuQuery q = query_gpus();
+  if (q.devices.empty()) *why = q.error;
+  return !q.devices.empty();
+}
+#define REQUIRE_GPU()                                              \
+  do {                                                             \
+    std::string why;                                               \
+    if (!gpu_usable(&why)) GTEST_SKIP() << "no usable GPU: " << why; \
+  } while (0)
+
+std::unique_ptr<Backend> make_gpu(const Scene& scene, const InitialState& st) {
+  return make_cuda_backend(make_engine_config(scene), test::to_vec3s(st.fluid_positions),
+                           test::to_vec3s(st.fluid_velocities), test::to_vec3s(st.boundary_positions), 0);
+}
+
+// A jittered, slightly compressed lattice with random velocities in a box: fresh every run.
+InitialState random_state(const Scene& scene, unsigned seed) {
+  const double r = scene.particle_radius;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.15 * r, 0.15 * r);
+  std::normal_distribution<double> speed(0.0, 0.5);
+  InitialState st;
+  const double s = 2.0 * r * 0.96;
+  for (double x = 0.06; x < 0.55; x += s)
+    for (double y = 0.06; y < 0.45; y += s)
+      for (double z = 0.03; z < 0.42; z += s) {
+        st.fluid_positions.push_back({x + jitter(rng), y + jitter(rng), z + jitter(rng)});
+        st.fluid_velocities.push_back({speed(rng), speed(rng), speed(rng)});
+      }
+  st.boundary_positions = sample_box_surface(scene.container, r);
+  test::round_to_float(st.fluid_positions);
+  test::round_to_float(st.fluid_velocities);
+  test::round_to_float(st.boundary_positions);
+  return st;
+}
+
+double max_rel(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    num = std::max(num, static_cast<double>(length(a[i] - b[i])));
+    den = std::max(den, static_cast<double>(length(b[i])));
+  }
+  return den > 0 ? num / den : num;
+}
+
+std::vector<Vec3> difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  std::vector<Vec3> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
+  return d;
+}
+
+struct State {
+  std::vector<Vec3> x, v;
+  std::vector<uint32_t> id;
+};
+State state_of(Backend& b) {
+  State s;
+  b.download(s.x, s.v, s.id);
+  return s;
+}
+
+TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
+  REQUIRE_GPU();
+  for (Method method : {Method::rdfpbf, Method::pbf}) {
+    Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, method);
+    scene.solver.viscosity = 0.01;
+    scene.solver.scorr_k = method == Method::pbf ? 0.1 : 0.0;
+    const unsigned seed = static_cast<unsigned>(std::random_device{}());
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", method " + to_string(method));
+    const InitialState st = random_state(scene, seed);
+    auto cpu = test::make_cpu_backend(scene, st);
+    auto gpu = make_gpu(scene, st);
+    const float dt = 0.005f, omega = 0.1f;
+    cpu->predict(dt);
+    gpu->predict(dt);
+    ASSERT_FALSE(cpu->build_neighbourhoods().found);
+    ASSERT_FALSE(gpu->build_neighbourhoods().found);
+    // Both sorts are stable, so the grid order and the neighbour rows are identical.
+    std::vector<uint32_t> fo[2], fi[2], bo[2], bi[2];
+    cpu->download_neighbour_lists(fo[0], fi[0], bo[0], bi[0]);
+    gpu->download_neighbour_lists(fo[1], fi[1], bo[1], bi[1]);
+    EXPECT_EQ(fo[0], fo[1]);
+    EXPECT_EQ(fi[0], fi[1]);
+    EXPECT_EQ(bo[0], bo[1]);
+    EXPECT_EQ(bi[0], bi[1]);
+    const State c0 = state_of(*cpu), g0 = state_of(*gpu);
+    ASSERT_EQ(c0.id, g0.id);
+    EXPECT_EQ(0, std::memcmp(c0.x.data(), g0.x.data(), c0.x.size() * sizeof(Vec3))) << "predicted positions";
+
+    cpu->compute_alpha();
+    gpu->compute_alpha();
+    for (int it = 0; it < 3; ++it) {
+      const DensityIterationResult ec = cpu->density_iteration(omega);
+      const DensityIterationResult eg = gpu->density_iteration(omega);
+      EXPECT_NEAR(eg.error, ec.error, 1e-4 * ec.error + 1e-8) << "iteration " << it;
+      EXPECT_NEAR(eg.max_density, ec.max_density, 1e-5) << "iteration " << it;
+      std::vector<float> rc, rg;
+      cpu->download_densities(rc);
+      gpu->download_densities(rg);
+      double worst = 0.0;
+      for (std::size_t i = 0; i < rc.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(rc[i] - rg[i])));
+      EXPECT_LT(worst, 1e-5) << "density, iteration " << it;
+    }
+    cpu->update_velocities(dt);
+    gpu->update_velocities(dt);
+    // Positions after the density solver: the corrections relative to the predicted positions.
+    const State c1 = state_of(*cpu), g1 = state_of(*gpu);
+    EXPECT_LT(max_rel(difference(g1.v, g0.v), difference(c1.v, c0.v)), 1e-3) << "density corrections";
+    cpu->apply_viscosity(dt, 0.01f);
+    gpu->apply_viscosity(dt, 0.01f);
+    const State c2 = state_of(*cpu), g2 = state_of(*gpu);
+    EXPECT_LT(max_rel(difference(g2.v, g1.v), difference(c2.v, c1.v)), 1e-3) << "viscosity";
+    if (uses_divergence_solver(method)) {
+      for (int it = 0; it < 3; ++it) {
+        const double ec = cpu->velocity_iteration(dt, omega);
+        const double eg = gpu->velocity_iteration(dt, omega);
+        EXPECT_NEAR(eg, ec, 1e-3 * ec + 1e-10) << "velocity iteration " << it;
+      }
+      const State c3 = state_of(*cpu), g3 = state_of(*gpu);
+      EXPECT_LT(max_rel(difference(g3.v, g2.v), difference(c3.v, c2.v)), 2e-3) << "velocity corrections";
+    }
+    const FinishResult fc = cpu->finish_step(), fg = gpu->finish_step();
+    EXPECT_NEAR(fg.velocity_max, fc.velocity_max, 1e-4 * fc.velocity_max);
+    EXPECT_FALSE(fg.fault.found);
+  }
+}
+
+TEST(Cuda, NeighbourSetsEqualBruteForce) {
+  REQUIRE_GPU();
+  const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  const InitialState st = random_state(scene, static_cast<unsigned>(std::random_device{}()));
+  auto gpu = make_gpu(scene, st);
+  gpu->predict(0.0f);
+  ASSERT_FALSE(gpu->build_neighbourhoods().found);
+  std::vector<uint32_t> fo, fi, bo, bi;
+  gpu->download_neighbour_lists(fo, fi, bo, bi);
+  const State s = state_of(*gpu);
+  const float h2 = make_engine_config(scene).kernel.h2;
+  std::size_t pairs = 0;
+  for (uint32_t i = 0; i < s.x.size(); ++i) {
+    std::vector<uint32_t> want, got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
+    for (uint32_t j = 0; j < s.x.size(); ++j)
+      if (j != i && length_squared(s.x[i] - s.x[j]) < h2) want.push_back(j);
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want) << "particle " << s.id[i];
+    pairs += want.size();
+  }
+  EXPECT_GT(pairs, 10 * s.x.size());
+}
+
+TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  scene.solver.viscosity = 1e-3;
+  const InitialState st = sample_scene(scene);
+  Simulation sim(scene, make_gpu(scene, st));
+  reference::ReferenceSolver ref(scene, st);
+  const double tolerance = 0.05 * scene.particle_radius;  // dfpbf compare's default
+  for (int step = 0; step < 20; ++step) {
+    sim.step();
+    ref.step();
+    const State s = state_of(sim.backend());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      const glm::dvec3 d = glm::dvec3(s.x[k].x, s.x[k].y, s.x[k].z) - ref.positions()[s.id[k]];
+      worst = std::max(worst, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+    }
+    ASSERT_LE(worst, tolerance) << "step " << step + 1;
+  }
+}
+
+TEST(Cuda, RunsRepeatBitForBit) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  scene.solver.viscosity = 1e-3;
+  const InitialState st = sample_scene(scene);
+  State runs[2];
+  for (State& r : runs) {
+    Simulation sim(scene, make_gpu(scene, st));
+    for (int step = 0; step < 60; ++step) sim.step();
+    r = state_of(sim.backend());
+  }
+  ASSERT_EQ(runs[0].id, runs[1].id);
+  EXPECT_EQ(0, std::memcmp(runs[0].x.data(), runs[1].x.data(), runs[0].x.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(runs[0].v.data(), runs[1].v.data(), runs[0].v.size() * sizeof(Vec3)));
+}
+
+TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  scene.clamp_to_container = false;
+  InitialState st = sample_scene(scene);
+  st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);
+  Simulation sim(scene, make_gpu(scene, st));
+  try {
+    sim.step();
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 17"), std::string::npos) << e.what();
+  }
+}
+#else
+TEST(Cuda, BuiltWithoutCuda) { GTEST_SKIP() << "this build has no CUDA parts"; }
+#endif
+
+}  // namespace

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# On the GPU machine: unpack the carried packages, build with CUDA, run the whole test suite
+# (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
+# the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
+#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale (default: all but scale)
+# Needs: .deps/debs/*.deb (tools/fetch-gpu-deps.sh fetches them on a machine with the registry).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-/tmp/dfpbf-gpu-out}
+mkdir -p "$OUT"
+stages=("$@")
+[ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench)
+has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
+summary=()
+note() { summary+=("$1"); echo "== $1"; }
+export PATH="/usr/local/cuda/bin:$PATH"
+BUILD=build-gpu
+BIN=$BUILD/dfpbf
+
+if has build; then
+  mkdir -p .deps/root
+  for f in .deps/debs/*.deb; do dpkg -x "$f" .deps/root; done
+  t0=$(date +%s)
+  if cmake -S . -B $BUILD -DCMAKE_BUILD_TYPE=Release -DDFPBF_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+       -DCMAKE_PREFIX_PATH="$PWD/.deps/root/usr" >"$OUT/configure.log" 2>&1 &&
+     cmake --build $BUILD -j"$(nproc)" >"$OUT/build.log" 2>&1; then
+    note "build: ok ($(( $(date +%s) - t0 )) s)"
+  else
+    note "build: FAILED (see build.log)"; tail -40 "$OUT/configure.log" "$OUT/build.log"; printf '%s\n' "${summary[@]}"; exit 1
+  fi
+  nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | sed 's/^/gpu: /'
+  $BIN info | tee "$OUT/info.log"
+fi
+
+if has test; then
+  (cd $BUILD && ctest --output-on-failure -j8 >"$OUT/ctest.log" 2>&1)
+  note "tests: $(grep -E 'tests passed' "$OUT/ctest.log" || echo 'no summary')"
+  grep -E '\(Skipped\)|\(Failed\)' "$OUT/ctest.log" | sed 's/^/   /' | head -20
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' >"$OUT/gpu-tests.log" 2>&1)
+  note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
+fi
+
+if has compare; then
+  for s in dam_break_19k default; do
+    $BIN compare scenes/$s.json --backend cuda --steps 20 >"$OUT/compare-$s.log" 2>&1
+    note "compare $s (cuda vs reference, 20 steps): $(tail -1 "$OUT/compare-$s.log")"
+  done
+fi
+
+if has sanitize; then
+  cat > "$OUT/tiny.json" <<'JSON'
+{"name": "tiny", "particle_radius": 0.025, "container": {"min": [0,0,0], "max": [0.6,0.3,0.4]},
+ "fluid_blocks": [{"min": [0,0,0], "max": [0.25,0.3,0.3]}],
+ "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
+   "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
+   "max_velocity_iterations": 100, "epsilon": "default", "kernel": "cubic", "viscosity": 1e-3,
+   "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2},
+ "time": {"mode": "fixed", "dt": 0.005, "steps": 5}}
+JSON
+  for tool in memcheck racecheck; do
+    compute-sanitizer --tool $tool --error-exitcode 9 $BIN run "$OUT/tiny.json" --backend cuda --quiet \
+      --out "$OUT/san-$tool" >"$OUT/sanitizer-$tool.log" 2>&1
+    note "compute-sanitizer $tool: exit $? ($(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | head -1))"
+  done
+fi
+
+bench_line() {  # scene-label csv
+  python3 - "$1" "$2" <<'PY'
+import csv, sys
+d = {r["phase"]: r for r in csv.DictReader(open(sys.argv[2]))}
+t = d["total"]
+f = lambda k: float(d[k]["median_ms"])
+print(f"{sys.argv[1]:>14} fluid {int(t['fluid_particles']):>9} bnd {int(t['boundary_particles']):>9} "
+      f"step {f('total'):8.3f} ms  grid {f('grid'):7.3f} alpha {f('alpha'):6.3f} dens {f('density'):8.3f} "
+      f"({float(t['mean_density_iterations']):5.2f} it, {f('density_per_iteration'):6.3f}/it) visc {f('viscosity'):6.3f} "
+      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it)  "
+      f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s")
+PY
+}
+
+if has bench; then
+  for s in 19k 35k 58k 73k; do
+    $BIN bench scenes/dam_break_$s.json --backend cuda --steps 200 --warmup 20 --csv "$OUT/bench-cuda-$s.csv" \
+      >"$OUT/bench-cuda-$s.log" 2>&1 && note "$(bench_line cuda-$s "$OUT/bench-cuda-$s.csv")"
+  done
+  OMP_NUM_THREADS=$(nproc) $BIN bench scenes/dam_break_73k.json --backend cpu --steps 40 --warmup 5 \
+    --csv "$OUT/bench-cpu16-73k.csv" >"$OUT/bench-cpu16-73k.log" 2>&1 &&
+    note "$(bench_line cpu$(nproc)-73k "$OUT/bench-cpu16-73k.csv")"
+fi
+
+if has scale; then
+  # The 73.4k dam break with a smaller radius: the same box and block, N ~ (0.025 / r)^3 * 73.4k.
+  for r in 0.01627 0.01043 0.00657 0.00484; do
+    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
+      --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
+      note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
+  done
+fi
+
+echo
+echo "==================== summary ===================="
+printf '%s\n' "${summary[@]}"
