@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -80,6 +81,19 @@ State state_of(Backend& b) {
   b.download(s.x, s.v, s.id);
   return s;
 }
+// The same state in initial-index order.
+State by_id(const State& s) {
+  State o;
+  o.x.resize(s.x.size());
+  o.v.resize(s.v.size());
+  o.id.resize(s.id.size());
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    o.x[s.id[k]] = s.x[k];
+    o.v[s.id[k]] = s.v[k];
+    o.id[s.id[k]] = s.id[k];
+  }
+  return o;
+}
 
 TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
   REQUIRE_GPU();
@@ -97,18 +111,10 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     gpu->predict(dt);
     ASSERT_FALSE(cpu->build_neighbourhoods().found);
     ASSERT_FALSE(gpu->build_neighbourhoods().found);
-    // Both sorts are stable, so the grid order and the neighbour rows are identical.
-    std::vector<uint32_t> fo[2], fi[2], bo[2], bi[2];
-    cpu->download_neighbour_lists(fo[0], fi[0], bo[0], bi[0]);
-    gpu->download_neighbour_lists(fo[1], fi[1], bo[1], bi[1]);
-    EXPECT_EQ(fo[0], fo[1]);
-    EXPECT_EQ(fi[0], fi[1]);
-    EXPECT_EQ(bo[0], bo[1]);
-    EXPECT_EQ(bi[0], bi[1]);
-    const State c0 = state_of(*cpu), g0 = state_of(*gpu);
-    ASSERT_EQ(c0.id, g0.id);
-    EXPECT_EQ(0, std::memcmp(c0.x.data(), g0.x.data(), c0.x.size() * sizeof(Vec3))) << "predicted positions";
-
+    // nvcc contracts a + b * c into one fused multiply-add where g++ for x86-64 does not, so the
+    // two backends agree to rounding, not to the bit: everything is compared by particle id.
+    const State c0 = by_id(state_of(*cpu)), g0 = by_id(state_of(*gpu));
+    EXPECT_LT(max_rel(g0.x, c0.x), 1e-6) << "predicted positions";
     cpu->compute_alpha();
     gpu->compute_alpha();
     for (int it = 0; it < 3; ++it) {
@@ -119,18 +125,24 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
       std::vector<float> rc, rg;
       cpu->download_densities(rc);
       gpu->download_densities(rg);
+      const State ic = state_of(*cpu), ig = state_of(*gpu);
+      std::vector<float> rc_id(rc.size()), rg_id(rg.size());
+      for (std::size_t k = 0; k < rc.size(); ++k) {
+        rc_id[ic.id[k]] = rc[k];
+        rg_id[ig.id[k]] = rg[k];
+      }
       double worst = 0.0;
-      for (std::size_t i = 0; i < rc.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(rc[i] - rg[i])));
+      for (std::size_t i = 0; i < rc.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(rc_id[i] - rg_id[i])));
       EXPECT_LT(worst, 1e-5) << "density, iteration " << it;
     }
     cpu->update_velocities(dt);
     gpu->update_velocities(dt);
     // Positions after the density solver: the corrections relative to the predicted positions.
-    const State c1 = state_of(*cpu), g1 = state_of(*gpu);
+    const State c1 = by_id(state_of(*cpu)), g1 = by_id(state_of(*gpu));
     EXPECT_LT(max_rel(difference(g1.v, g0.v), difference(c1.v, c0.v)), 1e-3) << "density corrections";
     cpu->apply_viscosity(dt, 0.01f);
     gpu->apply_viscosity(dt, 0.01f);
-    const State c2 = state_of(*cpu), g2 = state_of(*gpu);
+    const State c2 = by_id(state_of(*cpu)), g2 = by_id(state_of(*gpu));
     EXPECT_LT(max_rel(difference(g2.v, g1.v), difference(c2.v, c1.v)), 1e-3) << "viscosity";
     if (uses_divergence_solver(method)) {
       for (int it = 0; it < 3; ++it) {
@@ -138,7 +150,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
         const double eg = gpu->velocity_iteration(dt, omega);
         EXPECT_NEAR(eg, ec, 1e-3 * ec + 1e-10) << "velocity iteration " << it;
       }
-      const State c3 = state_of(*cpu), g3 = state_of(*gpu);
+      const State c3 = by_id(state_of(*cpu)), g3 = by_id(state_of(*gpu));
       EXPECT_LT(max_rel(difference(g3.v, g2.v), difference(c3.v, c2.v)), 2e-3) << "velocity corrections";
     }
     const FinishResult fc = cpu->finish_step(), fg = gpu->finish_step();
@@ -158,14 +170,21 @@ TEST(Cuda, NeighbourSetsEqualBruteForce) {
   gpu->download_neighbour_lists(fo, fi, bo, bi);
   const State s = state_of(*gpu);
   const float h2 = make_engine_config(scene).kernel.h2;
+  // Pairs within 1e-5 h^2 of the support radius may fall either way (the GPU may round the
+  // distance differently); every other pair must be decided exactly as brute force decides it.
   std::size_t pairs = 0;
   for (uint32_t i = 0; i < s.x.size(); ++i) {
-    std::vector<uint32_t> want, got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
-    for (uint32_t j = 0; j < s.x.size(); ++j)
-      if (j != i && length_squared(s.x[i] - s.x[j]) < h2) want.push_back(j);
+    std::vector<uint32_t> got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
     std::sort(got.begin(), got.end());
-    ASSERT_EQ(got, want) << "particle " << s.id[i];
-    pairs += want.size();
+    ASSERT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end()) << "duplicate neighbour of " << s.id[i];
+    for (uint32_t j = 0; j < s.x.size(); ++j) {
+      if (j == i) continue;
+      const float d2 = length_squared(s.x[i] - s.x[j]);
+      const bool listed = std::binary_search(got.begin(), got.end(), j);
+      if (std::abs(d2 - h2) < 1e-5f * h2) continue;
+      ASSERT_EQ(listed, d2 < h2) << "particles " << s.id[i] << " and " << s.id[j] << ", distance^2 " << d2;
+      pairs += listed;
+    }
   }
   EXPECT_GT(pairs, 10 * s.x.size());
 }
