@@ -9,6 +9,7 @@
 #include "cuda/counting_sort_grid.cuh"
 #include "cuda/ordered_reduction.cuh"
 #include "cuda/physics/artificial_viscosity.cuh"
+#include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
@@ -18,6 +19,7 @@
 
 #include <cub/device/device_scan.cuh>
 
+#include <algorithm>
 #include <string>
 
 namespace dfpbf {
@@ -161,6 +163,11 @@ __global__ void finish_kernel(const Vec3* x, const Vec3* v, uint32_t n, Vec3 lo,
     speed = length(u);
   }
   block_reduce_store(0.0, speed, partial);
+}
+
+__global__ void bare_pass_kernel(GridView fluid, SphKernel kernel, uint32_t n, float* out) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) out[i] = bare_neighbour_sum(i, fluid, kernel);
 }
 
 }  // namespace
@@ -435,6 +442,39 @@ class CudaBackend final : public Backend {
     copy_back(boundary_offsets_, n_ + 1, boundary_offsets);
     copy_back(fluid_indices_, fluid_offsets.empty() ? 0 : fluid_offsets.back(), fluid_indices);
     copy_back(boundary_indices_, boundary_offsets.empty() ? 0 : boundary_offsets.back(), boundary_indices);
+  }
+
+  double time_bare_neighbour_pass(int repeats) override {
+    if (n_ == 0 || repeats <= 0) return 0.0;
+    const GridView fluid{geometry_, xp_.data(), grid_.cell_start()};
+    std::vector<double> times;
+    cudaEvent_t a, b;
+    DFPBF_CUDA_CHECK(cudaEventCreate(&a));
+    DFPBF_CUDA_CHECK(cudaEventCreate(&b));
+    for (int r = 0; r < repeats + 2; ++r) {  // two warm-up launches
+      DFPBF_CUDA_CHECK(cudaEventRecord(a, stream_));
+      bare_pass_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(fluid, config_.kernel, n_, divergence_.data());
+      DFPBF_CUDA_LAUNCHED("bare_pass_kernel");
+      DFPBF_CUDA_CHECK(cudaEventRecord(b, stream_));
+      DFPBF_CUDA_CHECK(cudaEventSynchronize(b));
+      float ms = 0.0f;
+      DFPBF_CUDA_CHECK(cudaEventElapsedTime(&ms, a, b));
+      if (r >= 2) times.push_back(ms);
+    }
+    DFPBF_CUDA_CHECK(cudaEventDestroy(a));
+    DFPBF_CUDA_CHECK(cudaEventDestroy(b));
+    std::sort(times.begin(), times.end());
+    return times[times.size() / 2];
+  }
+
+  std::size_t device_bytes() const override {
+    std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes();
+    for (const auto* b : {&x_, &xp_, &v_, &delta_, &scratch_, &bx_}) total += b->bytes();
+    for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_count_, &boundary_count_n_, &fluid_offsets_,
+                          &boundary_offsets_, &fluid_indices_, &boundary_indices_})
+      total += b->bytes();
+    for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &bvol_}) total += b->bytes();
+    return total;
   }
 
  private:

@@ -74,7 +74,7 @@ print(f"{sys.argv[1]:>14} fluid {int(t['fluid_particles']):>9} bnd {int(t['bound
       f"step {f('total'):8.3f} ms  grid {f('grid'):7.3f} alpha {f('alpha'):6.3f} dens {f('density'):8.3f} "
       f"({float(t['mean_density_iterations']):5.2f} it, {f('density_per_iteration'):6.3f}/it) visc {f('viscosity'):6.3f} "
       f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it)  "
-      f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s")
+      f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s  bare {f('bare_neighbour_pass'):.3f} ms  {f('device_bytes_per_fluid_particle'):.0f} B/particle")
 PY
 }
 

@@ -74,6 +74,18 @@ int bench_command(const BenchOptions& o) {
   for (const Row& r : rows) std::printf("%-26s %12.3f %12.3f\n", r.name.c_str(), median(*r.values), mean(*r.values));
   std::printf("iterations a step: density %.2f (median %.0f), velocity %.2f (median %.0f)\n", mean(density_it),
               median(density_it), mean(velocity_it), median(velocity_it));
+  // The least an iteration can cost, on the grid of the last step.
+  const double bare = sim.backend().time_bare_neighbour_pass(20);
+  const double per_it = median(density_per_it);
+  std::printf("bare neighbour pass: %.3f ms (one density iteration = %.2f bare passes)\n", bare,
+              bare > 0 ? per_it / bare : 0.0);
+  const std::size_t device_bytes = sim.backend().device_bytes();
+  if (device_bytes > 0)
+    std::printf("device memory: %.1f MiB, %.0f bytes per fluid particle\n", device_bytes / 1048576.0,
+                static_cast<double>(device_bytes) / initial.fluid_positions.size());
+  std::vector<double> bare_v{bare}, bytes_v{static_cast<double>(device_bytes) / std::max<std::size_t>(1, initial.fluid_positions.size())};
+  rows.push_back({"bare_neighbour_pass", &bare_v});
+  rows.push_back({"device_bytes_per_fluid_particle", &bytes_v});
   const double med_total = median(total);
   std::printf("fluid particles x steps per second: %.3g\n",
               med_total > 0 ? initial.fluid_positions.size() / (med_total * 1e-3) : 0.0);

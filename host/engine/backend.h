@@ -85,6 +85,10 @@ class Backend {
   // State, in the current (grid) order, with each particle's initial index.
   virtual void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) = 0;
   virtual void download_densities(std::vector<float>& density_ratio) = 0;
+  // Benchmarks: the median time of `repeats` bare neighbour passes over the current grid (after
+  // build_neighbourhoods), and the device memory the backend holds (0 on the CPU).
+  virtual double time_bare_neighbour_pass(int repeats) = 0;
+  virtual std::size_t device_bytes() const { return 0; }
   // The step's neighbour sets (compressed rows, grid order), for the tests.
   virtual void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                         std::vector<uint32_t>& boundary_offsets,

@@ -1,6 +1,7 @@
 #include "engine/cpu_backend.h"
 
 #include "cuda/physics/artificial_viscosity.cuh"
+#include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
@@ -298,6 +299,21 @@ void CpuBackend::download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vecto
   x = x_;
   v = v_;
   id = id_;
+}
+
+double CpuBackend::time_bare_neighbour_pass(int repeats) {
+  const GridView fluid_view{geometry_, xp_.data(), fluid_grid_.cell_start().data()};
+  const long n = static_cast<long>(xp_.size());
+  std::vector<float> out(xp_.size());
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = bare_neighbour_sum(static_cast<uint32_t>(i), fluid_view, config_.kernel);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times.empty() ? 0.0 : times[times.size() / 2];
 }
 
 void CpuBackend::download_densities(std::vector<float>& density_ratio) { density_ratio = density_; }

@@ -36,6 +36,7 @@ class CpuBackend final : public Backend {
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override;
   void download_densities(std::vector<float>& density_ratio) override;
+  double time_bare_neighbour_pass(int repeats) override;
   void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                 std::vector<uint32_t>& boundary_offsets,
                                 std::vector<uint32_t>& boundary_indices) override {
