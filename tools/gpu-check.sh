@@ -2,14 +2,15 @@
 # On the GPU machine: unpack the carried packages, build with CUDA, run the whole test suite
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale (default: all but scale)
+#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale
+#   (default: all but scale, which times 250k, 1M, 4M and 10M)
 # Needs: .deps/debs/*.deb (tools/fetch-gpu-deps.sh fetches them on a machine with the registry).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-/tmp/dfpbf-gpu-out}
 mkdir -p "$OUT"
 stages=("$@")
-[ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench)
+[ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench scale1m)
 has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
 summary=()
 note() { summary+=("$1"); echo "== $1"; }
@@ -88,9 +89,12 @@ if has bench; then
     note "$(bench_line cpu$(nproc)-73k "$OUT/bench-cpu16-73k.csv")"
 fi
 
-if has scale; then
+radii=()
+has scale1m && radii=(0.01043)
+has scale && radii=(0.01627 0.01043 0.00657 0.00484)
+if [ ${#radii[@]} -gt 0 ]; then
   # The 73.4k dam break with a smaller radius: the same box and block, N ~ (0.025 / r)^3 * 73.4k.
-  for r in 0.01627 0.01043 0.00657 0.00484; do
+  for r in "${radii[@]}"; do
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
       note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
