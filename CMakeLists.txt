@@ -86,6 +86,9 @@ add_library(dfpbf_io STATIC
   host/io/output_dir.cpp)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
 
+# The headless renderer (optional: DFPBF_RENDER, see render/CMakeLists.txt).
+add_subdirectory(render)
+
 add_executable(dfpbf
   host/app/main.cpp
   host/app/cmd_run.cpp
@@ -97,6 +100,9 @@ add_executable(dfpbf
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})
+if(DFPBF_HAVE_RENDER)
+  target_link_libraries(dfpbf PRIVATE dfpbf_render)
+endif()
 
 if(DFPBF_BUILD_TESTS)
   enable_testing()

@@ -8,5 +8,8 @@ target_link_libraries(dfpbf_tests PRIVATE dfpbf_engine dfpbf_reference dfpbf_io 
 target_compile_definitions(dfpbf_tests PRIVATE
   DFPBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DFPBF_BINARY="$<TARGET_FILE:dfpbf>")
+if(DFPBF_HAVE_RENDER)
+  target_link_libraries(dfpbf_tests PRIVATE dfpbf_render)
+endif()
 add_dependencies(dfpbf_tests dfpbf)
 gtest_discover_tests(dfpbf_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -2,6 +2,10 @@
 #include "app/commands.h"
 #include "engine/device_query.h"
 
+#if defined(DFPBF_HAVE_RENDER)
+#include "render/frame_renderer.h"
+#endif
+
 #include <omp.h>
 
 #include <cstdio>
@@ -24,7 +28,16 @@ int info_command() {
                   d.compute_major, d.compute_minor, d.total_memory / 1073741824.0, d.free_memory / 1073741824.0);
   }
   std::printf("methods: pbf, rpbf, dfpbf, rdfpbf\n");
-  std::printf("renderer: not part of this version yet\n");
+#if defined(DFPBF_HAVE_RENDER)
+  try {
+    render::FrameRenderer probe(64, 64);
+    std::printf("renderer: %s\n", probe.description().c_str());
+  } catch (const std::exception& e) {
+    std::printf("renderer: none: %s\n", e.what());
+  }
+#else
+  std::printf("renderer: not built (DFPBF_RENDER=OFF, or python3-glad / libstb-dev missing when it was configured)\n");
+#endif
   return kExitOk;
 }
 

@@ -9,12 +9,20 @@
 #include "io/vtk_writer.h"
 #include "scene/sampling.h"
 
+#if defined(DFPBF_HAVE_RENDER)
+#include "render/frame_renderer.h"
+#endif
+
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 namespace dfpbf::app {
 
@@ -39,6 +47,93 @@ void write_particles_vtk(Backend& b, const std::string& path) {
   write_vtk_particles(path, px, pv, rho, ids);
 }
 
+// Removes DIR/frames/frame_*.png of an earlier run, so that a shorter rerun cannot leave
+// frames that look like its own.
+void remove_stale_frames(const std::string& frames_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(frames_dir, ec)) return;
+  for (const auto& e : fs::directory_iterator(frames_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 &&
+        (name.size() > 4 && (name.compare(name.size() - 4, 4, ".png") == 0 ||
+                             name.find(".png.partial") != std::string::npos)))
+      fs::remove(e.path(), ec);
+  }
+}
+
+// Frames at a fixed rate in simulated time: frame k at t = k / fps, rendered after the step
+// that reaches it (a step that passes several frame times renders its state for each).
+class FrameOutput {
+ public:
+#if defined(DFPBF_HAVE_RENDER)
+  FrameOutput(const RunOptions& o, const Scene& scene) : fps_(o.fps) {
+    renderer_ = std::make_unique<render::FrameRenderer>(o.width, o.height);
+    const auto& c = scene.container;
+    box_.min = {static_cast<float>(c.min.x), static_cast<float>(c.min.y), static_cast<float>(c.min.z)};
+    box_.max = {static_cast<float>(c.max.x), static_cast<float>(c.max.y), static_cast<float>(c.max.z)};
+    radius_ = static_cast<float>(scene.particle_radius);
+    const double g = std::sqrt(scene.gravity.x * scene.gravity.x + scene.gravity.y * scene.gravity.y +
+                               scene.gravity.z * scene.gravity.z);
+    const double automatic = std::sqrt(2.0 * std::max(g, 1e-3) * std::max(c.max.z - c.min.z, 1e-3));
+    speed_max_ = static_cast<float>(o.speed_max > 0 ? o.speed_max : automatic);
+  }
+  std::string renderer_description() const { return renderer_->description(); }
+  float speed_max() const { return speed_max_; }
+
+  // Creates DIR/frames; call once the output folder exists.
+  void open(const std::string& frames_dir) {
+    dir_ = frames_dir;
+    std::filesystem::create_directories(dir_);
+  }
+
+  // Renders every frame whose time is at or before t.
+  void catch_up(Backend& b, double t) {
+    if (static_cast<double>(next_) > t * fps_ + 1e-6) return;
+    b.download(x_, v_, id_);
+    positions_.resize(x_.size());
+    speed_.resize(x_.size());
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      positions_[i] = {x_[i].x, x_[i].y, x_[i].z};
+      speed_[i] = std::sqrt(v_[i].x * v_[i].x + v_[i].y * v_[i].y + v_[i].z * v_[i].z);
+    }
+    bool drawn = false;
+    while (static_cast<double>(next_) <= t * fps_ + 1e-6) {
+      using clock = std::chrono::steady_clock;
+      const auto t0 = clock::now();
+      if (!drawn) renderer_->render(positions_, speed_, box_, radius_, speed_max_);
+      drawn = true;
+      const auto t1 = clock::now();
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05ld.png", next_);
+      renderer_->write_png(dir_ + "/" + name);
+      const auto t2 = clock::now();
+      render_ms_ += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      png_ms_ += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      ++next_;
+    }
+  }
+#endif
+  long frames() const { return next_; }
+  double mean_render_ms() const { return next_ > 0 ? render_ms_ / next_ : 0.0; }
+  double mean_png_ms() const { return next_ > 0 ? png_ms_ / next_ : 0.0; }
+
+ private:
+#if defined(DFPBF_HAVE_RENDER)
+  std::unique_ptr<render::FrameRenderer> renderer_;
+  render::RenderBox box_;
+  float radius_ = 0.0f, speed_max_ = 1.0f;
+  std::vector<Vec3> x_, v_;
+  std::vector<uint32_t> id_;
+  std::vector<render::Float3> positions_;
+  std::vector<float> speed_;
+#endif
+  double fps_ = 30.0;
+  std::string dir_;
+  long next_ = 0;
+  double render_ms_ = 0.0, png_ms_ = 0.0;
+};
+
 }  // namespace
 
 int run_command(const RunOptions& o) {
@@ -50,16 +145,47 @@ int run_command(const RunOptions& o) {
   Simulation& sim = *prepared.sim;
   const int vtk_every = o.vtk_every >= 0 ? o.vtk_every : scene.output.vtk_every;
 
+  // The renderer starts before the output folder is touched: if it cannot, nothing is written.
+  std::unique_ptr<FrameOutput> frames;
+  std::string frames_note = "frames: off (--no-frames)";
+#if defined(DFPBF_HAVE_RENDER)
+  if (o.frames) {
+    try {
+      frames = std::make_unique<FrameOutput>(o, scene);
+    } catch (const render::RenderError& e) {
+      std::fprintf(stderr, "dfpbf run: cannot render frames: %s\n  (--no-frames runs without them)\n", e.what());
+      return kExitBadInput;
+    }
+  }
+#else
+  if (o.frames) {
+    std::fprintf(stderr, "dfpbf run: warning: this build has no renderer (DFPBF_RENDER), so no frames are written\n");
+    frames_note = "frames: not available in this build";
+  }
+#endif
+
   const std::string dir = o.out_dir.empty() ? "out/" + scene.name : o.out_dir;
   OutputDir out(dir);
   out.remove_stale();
+  remove_stale_frames(out.path("frames"));
   MetricsWriter metrics(out.path("metrics.csv"));
+#if defined(DFPBF_HAVE_RENDER)
+  if (frames) {
+    frames->open(out.path("frames"));
+    char note[512];
+    std::snprintf(note, sizeof note, "frames: %s/frame_NNNNN.png, %g a simulated second, %dx%d, colours 0 to %.2f m/s\n  renderer: %s",
+                  out.path("frames").c_str(), o.fps, o.width, o.height, frames->speed_max(),
+                  frames->renderer_description().c_str());
+    frames_note = note;
+  }
+#endif
 
   std::printf("dfpbf run: scene '%s' (%s)\n", scene.name.c_str(), scene.source_path.c_str());
   std::printf("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g), dt %s %g s\n",
               initial.fluid_positions.size(), boundary_count, scene.particle_radius,
               to_string(scene.solver.method), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
-  std::printf("  backend: %s\n  %s\n  output: %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str());
+  std::printf("  backend: %s\n  %s\n  output: %s\n  %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str(),
+              frames_note.c_str());
   std::fflush(stdout);
 
   g_interrupted = false;
@@ -69,6 +195,9 @@ int run_command(const RunOptions& o) {
   long density_it = 0, velocity_it = 0;
   try {
     if (vtk_every > 0) write_particles_vtk(sim.backend(), out.vtk_path(0));
+#if defined(DFPBF_HAVE_RENDER)
+    if (frames) frames->catch_up(sim.backend(), sim.time());
+#endif
     while (!sim.done()) {
       if (g_interrupted) {
         progress.finish();
@@ -85,6 +214,9 @@ int run_command(const RunOptions& o) {
       density_it += r.density_iterations;
       velocity_it += r.velocity_iterations;
       if (vtk_every > 0 && r.step % vtk_every == 0) write_particles_vtk(sim.backend(), out.vtk_path(r.step));
+#if defined(DFPBF_HAVE_RENDER)
+      if (frames) frames->catch_up(sim.backend(), sim.time());
+#endif
     }
   } catch (const SimulationError& e) {
     progress.finish();
@@ -112,6 +244,9 @@ int run_command(const RunOptions& o) {
       {"mean_step_ms", steps > 0 ? ms_sum / steps : 0.0},
       {"mean_density_iterations", steps > 0 ? static_cast<double>(density_it) / steps : 0.0},
       {"mean_velocity_iterations", steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0},
+      {"frames", frames ? frames->frames() : 0},
+      {"mean_render_ms", frames ? frames->mean_render_ms() : 0.0},
+      {"mean_png_ms", frames ? frames->mean_png_ms() : 0.0},
       {"complete", true}};
   out.write_summary(summary.dump(2) + "\n");
   std::printf("done: %ld steps, %.3f s simulated, %.2f ms a step, %.2f density + %.2f velocity iterations a step\n",
@@ -119,6 +254,9 @@ int run_command(const RunOptions& o) {
               steps > 0 ? static_cast<double>(density_it) / steps : 0.0,
               steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0);
   std::printf("  %s, %s\n", out.path("metrics.csv").c_str(), out.path("run.json").c_str());
+  if (frames)
+    std::printf("  %ld frames in %s (%.1f ms render + %.1f ms PNG a frame)\n", frames->frames(),
+                out.path("frames").c_str(), frames->mean_render_ms(), frames->mean_png_ms());
   return kExitOk;
 }
 

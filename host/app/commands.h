@@ -41,6 +41,12 @@ struct RunOptions {
   std::string out_dir;           // empty: out/<scene name>
   int vtk_every = -1;            // < 0: the scene's output.vtk_every
   bool quiet = false;
+  // Frames (DIR/frames/frame_NNNNN.png), where the build has the renderer.
+  bool frames = true;            // --no-frames: false
+  double fps = 30.0;             // frames per simulated second; frame k at t = k / fps
+  int width = 1280;
+  int height = 720;
+  double speed_max = -1.0;       // top of the colour map in m/s; < 0: sqrt(2 |g| container height)
 };
 
 struct CompareOptions {

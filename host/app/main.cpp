@@ -32,6 +32,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "output folder (default out/<scene name>)");
   run_cmd->add_option("--vtk-every", run.vtk_every, "write particles as VTK every K steps (0 = never)")->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress line");
+  run_cmd->add_option("--fps", run.fps, "frames per simulated second (DIR/frames/frame_NNNNN.png)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  run_cmd->add_option("--width", run.width, "frame width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  run_cmd->add_option("--height", run.height, "frame height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  run_cmd->add_option("--speed-max", run.speed_max, "speed at the top of the colour map, m/s (default sqrt(2 g H))")
+      ->check(CLI::PositiveNumber);
+  bool no_frames = false;
+  run_cmd->add_flag("--no-frames", no_frames, "write no frames (DIR/frames/)");
 
   CompareOptions cmp;
   cmp.scene.steps = 20;
@@ -56,7 +64,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   try {
-    if (run_cmd->parsed()) return run_command(run);
+    if (run_cmd->parsed()) {
+      run.frames = !no_frames;
+      return run_command(run);
+    }
     if (cmp_cmd->parsed()) return compare_command(cmp);
     if (bench_cmd->parsed()) return bench_command(bench);
     return info_command();

@@ -1,0 +1,30 @@
+// The camera of a frame (z is up in every scene), and the default one that frames a box.
+#pragma once
+
+#include <array>
+
+namespace dfpbf::render {
+
+using Float3 = std::array<float, 3>;
+
+struct RenderBox {
+  Float3 min{0, 0, 0};
+  Float3 max{0, 0, 0};
+};
+
+// The frame's view: glm::lookAt(eye, target, up) and glm::perspective(radians(fov_y_deg),
+// width / height, near_plane, far_plane).
+struct Camera {
+  Float3 eye{0, -3, 1};
+  Float3 target{0, 0, 0};
+  Float3 up{0, 0, 1};
+  float fov_y_deg = 40.0f;
+  float near_plane = 0.05f;
+  float far_plane = 100.0f;
+};
+
+// Looks at the box's centre from the front, a little from the left and above, from a distance
+// at which the box's bounding sphere fits the narrower field of view.
+Camera default_camera(const RenderBox& box, float aspect);
+
+}  // namespace dfpbf::render

@@ -1,0 +1,34 @@
+#version 450 core
+// A lit sphere impostor: the view ray through this pixel meets the particle's sphere (or the
+// fragment is discarded); the hit point gives the normal and the depth (gl_FragDepth).
+in vec3 v_center_view;
+in vec3 v_colour;
+
+uniform mat4 u_proj;
+uniform float u_radius;
+uniform vec2 u_viewport;
+
+out vec4 frag_colour;
+
+void main() {
+  // The view-space direction of this pixel's ray (symmetric perspective, camera at the origin).
+  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+  vec3 d = normalize(vec3(ndc.x / u_proj[0][0], ndc.y / u_proj[1][1], -1.0));
+  vec3 c = v_center_view;
+  float b = dot(d, c);
+  float disc = b * b - (dot(c, c) - u_radius * u_radius);
+  if (disc < 0.0) discard;
+  float t = b - sqrt(disc);
+  if (t <= 0.0) discard;
+  vec3 hit = t * d;
+  vec3 n = (hit - c) / u_radius;
+
+  const vec3 light = normalize(vec3(-0.3, 0.4, 1.0));
+  float diffuse = max(dot(n, light), 0.0);
+  vec3 h = normalize(light - d);
+  float specular = pow(max(dot(n, h), 0.0), 64.0);
+  frag_colour = vec4(v_colour * (0.3 + 0.7 * diffuse) + vec3(0.2 * specular), 1.0);
+
+  vec4 clip = u_proj * vec4(hit, 1.0);
+  gl_FragDepth = clip.z / clip.w * 0.5 + 0.5;
+}
