@@ -97,6 +97,7 @@ add_executable(dfpbf
   host/app/cmd_info.cpp
   host/app/comparison.cpp
   host/app/progress.cpp
+  host/app/video.cpp
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})

@@ -42,7 +42,8 @@ set_target_properties(dfpbf_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # the working directory.
 set(DFPBF_SHADERS
   ${PROJECT_SOURCE_DIR}/shaders/points.vert ${PROJECT_SOURCE_DIR}/shaders/points.frag
-  ${PROJECT_SOURCE_DIR}/shaders/lines.vert ${PROJECT_SOURCE_DIR}/shaders/lines.frag)
+  ${PROJECT_SOURCE_DIR}/shaders/lines.vert ${PROJECT_SOURCE_DIR}/shaders/lines.frag
+  ${PROJECT_SOURCE_DIR}/shaders/overlay.vert ${PROJECT_SOURCE_DIR}/shaders/overlay.frag)
 set(DFPBF_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/render/embedded_shaders.h)
 add_custom_command(
   OUTPUT ${DFPBF_SHADER_HEADER}
@@ -59,6 +60,8 @@ add_library(dfpbf_render STATIC
   gl_program.cpp
   point_renderer.cpp
   png_writer.cpp
+  png_queue.cpp
+  overlay.cpp
   frame_renderer.cpp
   ${DFPBF_SHADER_HEADER})
 target_include_directories(dfpbf_render

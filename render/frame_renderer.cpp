@@ -1,5 +1,6 @@
 #include "render/frame_renderer.h"
 #include "render/egl_context.h"
+#include "render/overlay.h"
 #include "render/png_writer.h"
 #include "render/point_renderer.h"
 
@@ -31,15 +32,35 @@ Camera FrameRenderer::camera_for(const RenderBox& container) const {
 
 void FrameRenderer::render(const std::vector<Float3>& positions, const std::vector<float>& speed,
                            const RenderBox& container, float particle_radius, float speed_max) {
-  impl_->context.make_current();
-  impl_->points.draw(camera_for(container), positions, speed, draw_container_ ? &container : nullptr,
-                     particle_radius, speed_max);
+  draw(positions, speed, container, particle_radius, speed_max);
   impl_->points.read_pixels(bottom_up_);
   const std::size_t row = static_cast<std::size_t>(width_) * 4;
   top_down_.resize(bottom_up_.size());
   for (int y = 0; y < height_; ++y)
     std::memcpy(top_down_.data() + row * y, bottom_up_.data() + row * (height_ - 1 - y), row);
 }
+
+void FrameRenderer::draw(const std::vector<Float3>& positions, const std::vector<float>& speed,
+                         const RenderBox& container, float particle_radius, float speed_max) {
+  impl_->context.make_current();
+  impl_->points.draw(camera_for(container), positions, speed, draw_container_ ? &container : nullptr,
+                     particle_radius, speed_max);
+  if (overlay_) impl_->points.draw_overlay(overlay_triangles(width_, height_, speed_max, time_s_));
+}
+
+static_assert(FrameRenderer::kReadBackSlots == PointRenderer::kReadBackSlots);
+
+bool FrameRenderer::start_read_back() {
+  impl_->context.make_current();
+  return impl_->points.start_read_back();
+}
+
+bool FrameRenderer::collect_read_back(std::vector<uint8_t>& rgba_bottom_up) {
+  impl_->context.make_current();
+  return impl_->points.collect_read_back(rgba_bottom_up);
+}
+
+int FrameRenderer::pending_read_backs() const { return impl_->points.pending_read_backs(); }
 
 void FrameRenderer::write_png(const std::string& path) const {
   if (top_down_.empty()) throw RenderError("write_png: no frame rendered yet");

@@ -10,6 +10,7 @@
 #include <glm/mat4x4.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 namespace dfpbf::render {
@@ -30,6 +31,11 @@ struct PointRenderer::Gl {
   GLuint resolve_fbo = 0, resolve_colour = 0;
   GLuint point_vao = 0, position_vbo = 0, speed_vbo = 0;
   GLuint line_vao = 0, line_vbo = 0;
+  GlProgram overlay{"overlay", shaders::overlay_vert, shaders::overlay_frag};
+  GLuint overlay_vao = 0, overlay_vbo = 0;
+  GLuint pbo[kReadBackSlots] = {};
+  int pbo_next = 0;     // the slot the next start_read_back() uses
+  int pbo_pending = 0;  // slots started and not yet collected (the oldest is pbo_next - pending)
   int samples = 1;
   std::size_t capacity = 0;  // particles the VBOs hold
 };
@@ -86,7 +92,23 @@ PointRenderer::PointRenderer(int width, int height) : width_(width), height_(hei
   glBufferData(GL_ARRAY_BUFFER, 24 * 3 * sizeof(float), nullptr, GL_DYNAMIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
+
+  glGenVertexArrays(1, &g.overlay_vao);
+  glBindVertexArray(g.overlay_vao);
+  glGenBuffers(1, &g.overlay_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.overlay_vbo);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+  glEnableVertexAttribArray(1);
   glBindVertexArray(0);
+
+  glGenBuffers(kReadBackSlots, g.pbo);
+  for (GLuint b : g.pbo) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, b);
+    glBufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4, nullptr, GL_STREAM_READ);
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   check_gl("PointRenderer set-up");
 }
 
@@ -96,6 +118,9 @@ PointRenderer::~PointRenderer() {
   glDeleteBuffers(1, &g.position_vbo);
   glDeleteBuffers(1, &g.speed_vbo);
   glDeleteBuffers(1, &g.line_vbo);
+  glDeleteBuffers(1, &g.overlay_vbo);
+  glDeleteVertexArrays(1, &g.overlay_vao);
+  glDeleteBuffers(kReadBackSlots, g.pbo);
   glDeleteVertexArrays(1, &g.point_vao);
   glDeleteVertexArrays(1, &g.line_vao);
   glDeleteFramebuffers(1, &g.msaa_fbo);
@@ -179,11 +204,35 @@ void PointRenderer::draw(const Camera& camera, const std::vector<Float3>& positi
   }
   glBindVertexArray(0);
   glUseProgram(0);
+  resolve();
+  check_gl("PointRenderer::draw");
+}
 
+void PointRenderer::resolve() {
+  Gl& g = *gl_;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaa_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolve_fbo);
   glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  check_gl("PointRenderer::draw");
+}
+
+void PointRenderer::draw_overlay(const std::vector<float>& triangles) {
+  if (triangles.empty()) return;
+  Gl& g = *gl_;
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_DEPTH_TEST);
+  glBindBuffer(GL_ARRAY_BUFFER, g.overlay_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(triangles.size() * sizeof(float)), triangles.data(),
+               GL_STREAM_DRAW);
+  glUseProgram(g.overlay.id());
+  glUniform2f(g.overlay.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
+  glBindVertexArray(g.overlay_vao);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(triangles.size() / 5));
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glEnable(GL_DEPTH_TEST);
+  resolve();
+  check_gl("PointRenderer::draw_overlay");
 }
 
 void PointRenderer::read_pixels(std::vector<uint8_t>& rgba) {
@@ -192,6 +241,42 @@ void PointRenderer::read_pixels(std::vector<uint8_t>& rgba) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   check_gl("PointRenderer::read_pixels");
+}
+
+int PointRenderer::pending_read_backs() const { return gl_->pbo_pending; }
+
+bool PointRenderer::start_read_back() {
+  Gl& g = *gl_;
+  if (g.pbo_pending == kReadBackSlots) return false;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolve_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, g.pbo[g.pbo_next]);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);  // into the buffer object
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  g.pbo_next = (g.pbo_next + 1) % kReadBackSlots;
+  ++g.pbo_pending;
+  check_gl("PointRenderer::start_read_back");
+  return true;
+}
+
+bool PointRenderer::collect_read_back(std::vector<uint8_t>& rgba) {
+  Gl& g = *gl_;
+  if (g.pbo_pending == 0) return false;
+  const int slot = (g.pbo_next - g.pbo_pending + kReadBackSlots) % kReadBackSlots;
+  const std::size_t bytes = static_cast<std::size_t>(width_) * height_ * 4;
+  rgba.resize(bytes);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, g.pbo[slot]);
+  const void* p = glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(bytes), GL_MAP_READ_BIT);
+  if (!p) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    throw RenderError("cannot map the read-back buffer");
+  }
+  std::memcpy(rgba.data(), p, bytes);
+  glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  --g.pbo_pending;
+  check_gl("PointRenderer::collect_read_back");
+  return true;
 }
 
 }  // namespace dfpbf::render

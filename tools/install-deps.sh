@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages dfpbf builds with. Safe to run again.
 # The CUDA toolkit is optional and not installed here: the CPU build needs none.
-# The renderer needs no GPU: Mesa's llvmpipe (libegl-mesa0, libgl1-mesa-dri) through EGL. ffmpeg is optional.
+# The renderer needs no GPU: Mesa's llvmpipe (libegl-mesa0, libgl1-mesa-dri) through EGL. ffmpeg makes DIR/video.mp4 (a run without it still writes the frames).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libglm-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev
   python3 python3-glad
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libglvnd0
+  ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do

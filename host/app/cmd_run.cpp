@@ -3,6 +3,7 @@
 // metrics.csv.partial and no run.json, so nothing looks finished that is not.
 #include "app/commands.h"
 #include "app/progress.h"
+#include "app/video.h"
 #include "engine/simulation.h"
 #include "io/metrics_writer.h"
 #include "io/output_dir.h"
@@ -11,6 +12,7 @@
 
 #if defined(DFPBF_HAVE_RENDER)
 #include "render/frame_renderer.h"
+#include "render/png_queue.h"
 #endif
 
 #include <nlohmann/json.hpp>
@@ -20,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -63,7 +66,11 @@ void remove_stale_frames(const std::string& frames_dir) {
 }
 
 // Frames at a fixed rate in simulated time: frame k at t = k / fps, rendered after the step
-// that reaches it (a step that passes several frame times renders its state for each).
+// that reaches it (a step that passes several frame times renders its state for each). The
+// frame path keeps the simulation off the disk: the draw is read back through two pixel-buffer
+// objects in rotation (a frame is collected while the next one is drawn), and the PNGs are
+// encoded and written on a worker thread (render::PngQueue, 3 frames deep). finish() collects
+// and writes every frame started, also after Ctrl-C or a failed step.
 class FrameOutput {
  public:
 #if defined(DFPBF_HAVE_RENDER)
@@ -78,6 +85,12 @@ class FrameOutput {
     const double automatic = std::sqrt(2.0 * std::max(g, 1e-3) * std::max(c.max.z - c.min.z, 1e-3));
     speed_max_ = static_cast<float>(o.speed_max > 0 ? o.speed_max : automatic);
   }
+  ~FrameOutput() {
+    try {
+      finish();
+    } catch (...) {
+    }
+  }
   std::string renderer_description() const { return renderer_->description(); }
   float speed_max() const { return speed_max_; }
 
@@ -85,6 +98,7 @@ class FrameOutput {
   void open(const std::string& frames_dir) {
     dir_ = frames_dir;
     std::filesystem::create_directories(dir_);
+    queue_ = std::make_unique<render::PngQueue>(3);
   }
 
   // Renders every frame whose time is at or before t.
@@ -97,30 +111,64 @@ class FrameOutput {
       positions_[i] = {x_[i].x, x_[i].y, x_[i].z};
       speed_[i] = std::sqrt(v_[i].x * v_[i].x + v_[i].y * v_[i].y + v_[i].z * v_[i].z);
     }
-    bool drawn = false;
+    std::vector<std::string> names;  // the frames this state stands for
     while (static_cast<double>(next_) <= t * fps_ + 1e-6) {
-      using clock = std::chrono::steady_clock;
-      const auto t0 = clock::now();
-      if (!drawn) renderer_->render(positions_, speed_, box_, radius_, speed_max_);
-      drawn = true;
-      const auto t1 = clock::now();
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05ld.png", next_);
-      renderer_->write_png(dir_ + "/" + name);
-      const auto t2 = clock::now();
-      render_ms_ += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      png_ms_ += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      names.push_back(dir_ + "/" + name);
       ++next_;
     }
+    const auto t0 = clock::now();
+    renderer_->set_time(t);
+    renderer_->draw(positions_, speed_, box_, radius_, speed_max_);
+    const auto t1 = clock::now();
+    render_ms_ += ms(t0, t1);
+    if (!renderer_->start_read_back()) {  // both buffers busy: cannot happen, collect() keeps one free
+      collect_one();
+      renderer_->start_read_back();
+    }
+    readback_ms_ += ms(t1, clock::now());
+    pending_.push_back(std::move(names));
+    // Two in rotation: collect the previous frame now that this one is on its way.
+    while (renderer_->pending_read_backs() >= render::FrameRenderer::kReadBackSlots) collect_one();
+  }
+
+  // Collects every frame still in the read-back buffers and writes every queued PNG.
+  void finish() {
+    if (!queue_) return;
+    while (!pending_.empty()) collect_one();
+    queue_->finish();
+    written_ = queue_->written();
+    encode_ms_ = queue_->encode_ms();
+    wait_ms_ = queue_->wait_ms();
   }
 #endif
   long frames() const { return next_; }
+  long written() const { return written_; }
   double mean_render_ms() const { return next_ > 0 ? render_ms_ / next_ : 0.0; }
-  double mean_png_ms() const { return next_ > 0 ? png_ms_ / next_ : 0.0; }
+  double mean_readback_ms() const { return next_ > 0 ? readback_ms_ / next_ : 0.0; }
+  double mean_encode_ms() const { return written_ > 0 ? encode_ms_ / written_ : 0.0; }
+  double mean_wait_ms() const { return next_ > 0 ? wait_ms_ / next_ : 0.0; }
+  double fps() const { return fps_; }
 
  private:
 #if defined(DFPBF_HAVE_RENDER)
+  using clock = std::chrono::steady_clock;
+  static double ms(clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  }
+  void collect_one() {
+    const auto t0 = clock::now();
+    auto rgba = std::make_shared<std::vector<uint8_t>>();
+    if (!renderer_->collect_read_back(*rgba)) return;
+    readback_ms_ += ms(t0, clock::now());
+    std::vector<std::string> names = std::move(pending_.front());
+    pending_.pop_front();
+    for (std::string& n : names) queue_->push(std::move(n), rgba, renderer_->width(), renderer_->height(), true);
+  }
   std::unique_ptr<render::FrameRenderer> renderer_;
+  std::unique_ptr<render::PngQueue> queue_;
+  std::deque<std::vector<std::string>> pending_;
   render::RenderBox box_;
   float radius_ = 0.0f, speed_max_ = 1.0f;
   std::vector<Vec3> x_, v_;
@@ -130,9 +178,23 @@ class FrameOutput {
 #endif
   double fps_ = 30.0;
   std::string dir_;
-  long next_ = 0;
-  double render_ms_ = 0.0, png_ms_ = 0.0;
+  long next_ = 0, written_ = 0;
+  double render_ms_ = 0.0, readback_ms_ = 0.0, encode_ms_ = 0.0, wait_ms_ = 0.0;
 };
+
+// Writes the frames still in flight (a run that stops early keeps every frame it started).
+void finish_frames(FrameOutput* frames) {
+#if defined(DFPBF_HAVE_RENDER)
+  if (!frames) return;
+  try {
+    frames->finish();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dfpbf run: writing the last frames failed: %s\n", e.what());
+  }
+#else
+  (void)frames;
+#endif
+}
 
 }  // namespace
 
@@ -168,6 +230,10 @@ int run_command(const RunOptions& o) {
   OutputDir out(dir);
   out.remove_stale();
   remove_stale_frames(out.path("frames"));
+  for (const char* name : {"video.mp4", "video.mp4.partial"}) {
+    std::error_code ec;
+    std::filesystem::remove(out.path(name), ec);
+  }
   MetricsWriter metrics(out.path("metrics.csv"));
 #if defined(DFPBF_HAVE_RENDER)
   if (frames) {
@@ -201,6 +267,7 @@ int run_command(const RunOptions& o) {
     while (!sim.done()) {
       if (g_interrupted) {
         progress.finish();
+        finish_frames(frames.get());
         metrics.abandon("interrupted");
         std::signal(SIGINT, previous);
         std::fprintf(stderr, "dfpbf run: interrupted after step %ld; %s holds the steps so far, no run.json written\n",
@@ -220,6 +287,7 @@ int run_command(const RunOptions& o) {
     }
   } catch (const SimulationError& e) {
     progress.finish();
+    finish_frames(frames.get());
     metrics.abandon(e.what());
     std::signal(SIGINT, previous);
     std::fprintf(stderr, "dfpbf run: simulation failed: %s\n  %s holds the steps before it; no run.json written\n",
@@ -227,8 +295,20 @@ int run_command(const RunOptions& o) {
     return kExitSimulation;
   }
   progress.finish();
+  // Every frame started is collected and written before the run counts as finished.
+#if defined(DFPBF_HAVE_RENDER)
+  if (frames) frames->finish();
+#endif
   std::signal(SIGINT, previous);
   metrics.finish();
+
+  std::string video_line;
+  bool video_made = false;
+  if (frames && frames->written() > 0) {
+    const VideoResult v = make_video(out.path("frames"), out.path("video.mp4"), frames->fps());
+    video_made = v.made;
+    video_line = v.message;
+  }
 
   const long steps = sim.steps_done();
   nlohmann::json summary = {
@@ -246,7 +326,11 @@ int run_command(const RunOptions& o) {
       {"mean_velocity_iterations", steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0},
       {"frames", frames ? frames->frames() : 0},
       {"mean_render_ms", frames ? frames->mean_render_ms() : 0.0},
-      {"mean_png_ms", frames ? frames->mean_png_ms() : 0.0},
+      {"mean_readback_ms", frames ? frames->mean_readback_ms() : 0.0},
+      {"mean_encode_ms", frames ? frames->mean_encode_ms() : 0.0},
+      {"mean_png_ms", frames ? frames->mean_encode_ms() : 0.0},
+      {"mean_encode_wait_ms", frames ? frames->mean_wait_ms() : 0.0},
+      {"video", video_made ? nlohmann::json("video.mp4") : nlohmann::json(nullptr)},
       {"complete", true}};
   out.write_summary(summary.dump(2) + "\n");
   std::printf("done: %ld steps, %.3f s simulated, %.2f ms a step, %.2f density + %.2f velocity iterations a step\n",
@@ -255,8 +339,11 @@ int run_command(const RunOptions& o) {
               steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0);
   std::printf("  %s, %s\n", out.path("metrics.csv").c_str(), out.path("run.json").c_str());
   if (frames)
-    std::printf("  %ld frames in %s (%.1f ms render + %.1f ms PNG a frame)\n", frames->frames(),
-                out.path("frames").c_str(), frames->mean_render_ms(), frames->mean_png_ms());
+    std::printf("  %ld frames in %s (a frame: %.1f ms render, %.1f ms read-back, %.1f ms PNG encode on the worker, "
+                "%.1f ms waiting for it)\n",
+                frames->frames(), out.path("frames").c_str(), frames->mean_render_ms(), frames->mean_readback_ms(),
+                frames->mean_encode_ms(), frames->mean_wait_ms());
+  if (!video_line.empty()) std::printf("  %s\n", video_line.c_str());
   return kExitOk;
 }
 

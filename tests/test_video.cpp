@@ -1,0 +1,433 @@
+// The frame overlay (colour bar in m/s, simulated time), the asynchronous frame path (PNG
+// worker queue; every frame complete after a finished or interrupted run), DIR/video.mp4
+// through ffmpeg, and tools/make-video.py.
+#include <gtest/gtest.h>
+
+#if defined(DFPBF_HAVE_RENDER)
+
+#include "render/colour_map.h"
+#include "render/frame_renderer.h"
+#include "render/overlay.h"
+#include "render/png_queue.h"
+#include "render/png_writer.h"
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_STATIC
+#include <stb_image.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace dfpbf::render;
+
+namespace {
+
+std::unique_ptr<FrameRenderer> make_renderer(int w, int h, std::string& why) {
+  try {
+    return std::make_unique<FrameRenderer>(w, h);
+  } catch (const RenderError& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+#define RENDERER_OR_SKIP(name, w, h)           \
+  std::string name##_why;                      \
+  auto name = make_renderer(w, h, name##_why); \
+  if (!name) GTEST_SKIP() << "no renderer: " << name##_why
+
+std::array<float, 3> pixel(const FrameRenderer& r, int col, int row) {
+  const auto& px = r.pixels();
+  const std::size_t i = (static_cast<std::size_t>(row) * r.width() + col) * 4;
+  return {px[i] / 255.0f, px[i + 1] / 255.0f, px[i + 2] / 255.0f};
+}
+
+bool is_background(const std::array<float, 3>& c) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(c[k] - kBackground[k]) > 2.5f / 255.0f) return false;
+  return true;
+}
+
+float distance(const std::array<float, 3>& a, const Rgb& b) {
+  return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+}
+
+int count_non_background(const FrameRenderer& r, const PixelRect& rect) {
+  int n = 0;
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) n += !is_background(pixel(r, x, y));
+  return n;
+}
+
+std::vector<uint8_t> region(const FrameRenderer& r, const PixelRect& rect) {
+  std::vector<uint8_t> out;
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * r.width() + x) * 4;
+      out.insert(out.end(), r.pixels().begin() + i, r.pixels().begin() + i + 3);
+    }
+  return out;
+}
+
+struct ShellResult {
+  int code;
+  std::string output;
+};
+
+ShellResult shell(const std::string& cmd) {
+  ShellResult r{-1, ""};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, p)) r.output += buf;
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool on_path(const std::string& program) { return shell("command -v " + program + " >/dev/null").code == 0; }
+bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() / ("dfpbf_video_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& n) const { return (path / n).string(); }
+};
+
+// codec_name,pix_fmt,width,height,frames of the first video stream, counted by decoding.
+std::string probe(const std::string& file) {
+  ShellResult r = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                "stream=codec_name,pix_fmt,width,height,nb_read_frames -of csv=p=0 '" + file + "'");
+  std::string s = r.output;
+  while (!s.empty() && (s.back() == '\n' || s.back() == ',')) s.pop_back();
+  return s;
+}
+
+// Every frame_NNNNN.png of dir, sorted; fails the test on a .partial or an unreadable frame.
+std::vector<std::string> check_frames(const std::string& dir, int w, int h) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    EXPECT_EQ(n.find(".partial"), std::string::npos) << "left behind: " << n;
+    names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    char expect[32];
+    std::snprintf(expect, sizeof expect, "frame_%05zu.png", k);
+    EXPECT_EQ(names[k], expect);
+    int iw = 0, ih = 0, c = 0;
+    unsigned char* data = stbi_load((dir + "/" + names[k]).c_str(), &iw, &ih, &c, 3);
+    EXPECT_NE(data, nullptr) << names[k] << ": " << stbi_failure_reason();
+    if (!data) continue;
+    EXPECT_EQ(iw, w);
+    EXPECT_EQ(ih, h);
+    bool varied = false;
+    for (int i = 3; i < iw * ih * 3 && !varied; ++i) varied = data[i] != data[i % 3];
+    EXPECT_TRUE(varied) << names[k] << " is all one colour";
+    stbi_image_free(data);
+  }
+  return names;
+}
+
+std::string tiny_scene(double duration) {
+  return R"({
+  "name": "tiny",
+  "particle_radius": 0.025,
+  "container": {"min": [0, 0, 0], "max": [0.6, 0.3, 0.4]},
+  "fluid_blocks": [{"min": [0, 0, 0], "max": [0.25, 0.3, 0.3], "velocity": [0, 0, 0]}],
+  "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
+             "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
+             "max_velocity_iterations": 100, "epsilon": 1e-6, "kernel": "cubic", "viscosity": 1e-3,
+             "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2},
+  "time": {"mode": "fixed", "dt": 0.005, "duration": )" + std::to_string(duration) + R"(}
+})";
+}
+
+bool renderer_available(std::string& why) { return make_renderer(8, 8, why) != nullptr; }
+
+}  // namespace
+
+// --- the overlay ----------------------------------------------------------------------------
+
+TEST(Overlay, LayoutKeepsClearOfTheEdgesAndScalesWithTheFrame) {
+  for (auto [w, h] : {std::array<int, 2>{160, 120}, {1280, 720}, {1920, 1080}, {3840, 2160}}) {
+    const OverlayLayout l = overlay_layout(w, h);
+    EXPECT_GE(l.bar.x0, w / 2) << w << "x" << h;
+    EXPECT_LE(l.bar.x1, w - 4);
+    EXPECT_GE(l.bar.y0, 4);
+    EXPECT_LT(l.bar.y1, h - 4);
+    EXPECT_GT(l.bar.y1 - l.bar.y0, h / 3);
+    EXPECT_GE(l.time_text.x0, 4);
+    EXPECT_GE(l.time_text.y0, 4);
+    EXPECT_LT(l.time_text.x1, l.bar.x0);
+  }
+  EXPECT_EQ(overlay_layout(1280, 720).scale, 2);
+  EXPECT_EQ(overlay_layout(1920, 1080).scale, 3);
+  const OverlayLayout l = overlay_layout(1280, 720);
+  EXPECT_NEAR(overlay_bar_speed(l, l.bar.y1 - 1, 2.0f), 0.0f, 0.01f);
+  EXPECT_NEAR(overlay_bar_speed(l, l.bar.y0, 2.0f), 2.0f, 0.01f);
+}
+
+TEST(Overlay, ColourBarFollowsTheColourMapAndTheTimeIsWritten) {
+  constexpr int W = 640, H = 360;
+  RENDERER_OR_SKIP(r, W, H);
+  r->set_draw_container(false);
+  const float vmax = 3.0f;
+  const OverlayLayout l = overlay_layout(W, H);
+  const int cx = (l.bar.x0 + l.bar.x1) / 2;
+
+  // Without the overlay both regions are background: the checks below can fail.
+  r->set_overlay(false);
+  r->render({}, {}, RenderBox{}, 0.05f, vmax);
+  EXPECT_EQ(count_non_background(*r, l.bar), 0);
+  EXPECT_EQ(count_non_background(*r, l.time_text), 0);
+
+  r->set_overlay(true);
+  r->set_time(1.23);
+  r->render({}, {}, RenderBox{}, 0.05f, vmax);
+  const int rows = l.bar.y1 - l.bar.y0;
+  EXPECT_EQ(count_non_background(*r, l.bar), (l.bar.x1 - l.bar.x0) * rows);
+  std::array<float, 3> previous{};
+  for (int k = 0; k <= 10; ++k) {
+    const int y = l.bar.y1 - 1 - (rows - 1) * k / 10;
+    const float v = overlay_bar_speed(l, y, vmax);
+    const auto c = pixel(*r, cx, y);
+    EXPECT_LT(distance(c, speed_colour(v, vmax)), 0.06f) << "row " << y << " (" << v << " m/s)";
+    // The colour a quarter of the range away is clearly another.
+    const float other = v < vmax / 2 ? v + vmax / 4 : v - vmax / 4;
+    EXPECT_GT(distance(c, speed_colour(other, vmax)), 0.15f) << "row " << y;
+    if (k > 0) {
+      EXPECT_GT(distance(c, Rgb{previous[0], previous[1], previous[2]}), 0.02f) << "row " << y;
+    }
+    previous = c;
+  }
+  const auto bottom = pixel(*r, cx, l.bar.y1 - 1), top = pixel(*r, cx, l.bar.y0);
+  EXPECT_GT(bottom[2], bottom[0]);  // blue at 0 m/s
+  EXPECT_GT(top[0], top[2]);        // red at the top
+  // Tick labels to the right of the bar.
+  EXPECT_GT(count_non_background(*r, PixelRect{l.bar.x1, l.bar.y0 - 6, W - 1, l.bar.y1 + 6}), 40);
+
+  // The time: text pixels, and another time draws other pixels.
+  const int text = count_non_background(*r, l.time_text);
+  EXPECT_GT(text, 30);
+  EXPECT_LT(text, (l.time_text.x1 - l.time_text.x0) * (l.time_text.y1 - l.time_text.y0) / 2);
+  const auto at_123 = region(*r, l.time_text);
+  r->set_time(4.56);
+  r->render({}, {}, RenderBox{}, 0.05f, vmax);
+  EXPECT_NE(region(*r, l.time_text), at_123);
+  // The middle of the frame stays background.
+  EXPECT_TRUE(is_background(pixel(*r, W / 2, H / 2)));
+}
+
+TEST(Overlay, AsynchronousReadBackGivesTheSamePixels) {
+  constexpr int W = 128, H = 96;
+  RENDERER_OR_SKIP(r, W, H);
+  const std::vector<Float3> p = {{0.5f, 0.5f, 0.5f}};
+  const RenderBox box{{0, 0, 0}, {1, 1, 1}};
+  r->set_time(0.5);
+  r->render(p, {1.0f}, box, 0.1f, 2.0f);
+  std::vector<uint8_t> top_down = r->pixels();
+  EXPECT_EQ(r->pending_read_backs(), 0);
+  r->draw(p, {1.0f}, box, 0.1f, 2.0f);
+  ASSERT_TRUE(r->start_read_back());
+  r->draw(p, {0.0f}, box, 0.1f, 2.0f);  // a different frame into the second buffer
+  ASSERT_TRUE(r->start_read_back());
+  EXPECT_FALSE(r->start_read_back());  // both busy
+  EXPECT_EQ(r->pending_read_backs(), 2);
+  std::vector<uint8_t> a, b, none;
+  ASSERT_TRUE(r->collect_read_back(a));
+  ASSERT_TRUE(r->collect_read_back(b));
+  EXPECT_FALSE(r->collect_read_back(none));
+  ASSERT_EQ(a.size(), std::size_t(W) * H * 4);
+  const std::size_t row = W * 4;
+  for (int y = 0; y < H; ++y)  // a is bottom row first
+    ASSERT_TRUE(std::equal(a.begin() + row * y, a.begin() + row * (y + 1), top_down.begin() + row * (H - 1 - y)))
+        << "row " << y;
+  EXPECT_NE(a, b);
+}
+
+// --- the PNG worker -------------------------------------------------------------------------
+
+TEST(PngQueue, WritesEveryQueuedFrameCompletelyByFinish) {
+  TempDir t;
+  constexpr int W = 200, H = 150, N = 12;
+  {
+    PngQueue q(2);
+    for (int k = 0; k < N; ++k) {
+      auto px = std::make_shared<std::vector<uint8_t>>(std::size_t(W) * H * 4, static_cast<uint8_t>(10 * k));
+      (*px)[0] = 255;  // the first pixel of the bottom row
+      q.push(t / ("frame_" + std::to_string(k) + ".png"), px, W, H, true);
+    }
+    q.finish();
+    EXPECT_EQ(q.written(), N);
+    EXPECT_GT(q.encode_ms(), 0.0);
+    q.finish();  // again: nothing more
+  }
+  for (int k = 0; k < N; ++k) {
+    const std::string path = t / ("frame_" + std::to_string(k) + ".png");
+    EXPECT_FALSE(fs::exists(path + ".partial"));
+    int w = 0, h = 0, c = 0;
+    unsigned char* d = stbi_load(path.c_str(), &w, &h, &c, 3);
+    ASSERT_NE(d, nullptr) << path;
+    EXPECT_EQ(w, W);
+    EXPECT_EQ(h, H);
+    EXPECT_EQ(d[3 * W * (H - 1)], 255);  // bottom_up: the buffer's first row is the image's last
+    EXPECT_EQ(d[3 * (W * H - 1) + 1], 10 * k);
+    stbi_image_free(d);
+  }
+}
+
+TEST(PngQueue, AWriteErrorReachesTheCaller) {
+  PngQueue q(2);
+  auto px = std::make_shared<std::vector<uint8_t>>(16 * 16 * 4, 0);
+  q.push("/nonexistent-dfpbf-dir/frame.png", px, 16, 16, false);
+  EXPECT_THROW(q.finish(), RenderError);
+}
+
+// --- dfpbf run: frames and video ------------------------------------------------------------
+
+TEST(VideoCli, RunWritesEveryFrameAndAnH264Video) {
+  std::string why;
+  if (!renderer_available(why)) GTEST_SKIP() << "no renderer: " << why;
+  TempDir t;
+  std::ofstream(t / "tiny.json") << tiny_scene(0.1);
+  // Odd sizes: the video pads to even ones.
+  const ShellResult r = shell(std::string(DFPBF_BINARY) + " run " + t / "tiny.json" +
+                      " --backend cpu --quiet --fps 30 --width 97 --height 65 --out " + t / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  // 0.1 s at 30 a second: t = 0, 1/30, 2/30, 3/30.
+  const auto names = check_frames(t / "out/frames", 97, 65);
+  EXPECT_EQ(names.size(), 4u) << r.output;
+  std::ifstream js(t / "out/run.json");
+  const auto summary = nlohmann::json::parse(js);
+  EXPECT_EQ(summary.at("frames").get<long>(), 4);
+  for (const char* k : {"mean_render_ms", "mean_readback_ms", "mean_encode_ms"})
+    EXPECT_GT(summary.at(k).get<double>(), 0.0) << k;
+  for (const char* phrase : {"ms render", "ms read-back", "ms PNG encode"})
+    EXPECT_NE(r.output.find(phrase), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "out/video.mp4.partial"));
+  if (!on_path("ffmpeg") || !on_path("ffprobe")) {
+    EXPECT_FALSE(fs::exists(t / "out/video.mp4"));
+    EXPECT_NE(r.output.find("ffmpeg was not found"), std::string::npos) << r.output;
+    GTEST_SKIP() << "ffmpeg/ffprobe not on the PATH: the video part is not checked";
+  }
+  ASSERT_TRUE(fs::exists(t / "out/video.mp4")) << r.output;
+  EXPECT_EQ(summary.at("video").get<std::string>(), "video.mp4");
+  EXPECT_NE(r.output.find("video: " + t / "out/video.mp4"), std::string::npos) << r.output;
+  EXPECT_EQ(probe(t / "out/video.mp4"), "h264,98,66,yuv420p,4");
+}
+
+TEST(VideoCli, WithoutFfmpegTheRunSaysHowToMakeTheVideoLater) {
+  std::string why;
+  if (!renderer_available(why)) GTEST_SKIP() << "no renderer: " << why;
+  TempDir t;
+  std::ofstream(t / "tiny.json") << tiny_scene(0.05);
+  const ShellResult r = shell("PATH=/nonexistent-dfpbf " + std::string(DFPBF_BINARY) + " run " + t / "tiny.json" +
+                      " --backend cpu --quiet --fps 20 --width 64 --height 48 --out " + t / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(check_frames(t / "out/frames", 64, 48).size(), 2u);
+  EXPECT_FALSE(fs::exists(t / "out/video.mp4"));
+  EXPECT_FALSE(fs::exists(t / "out/video.mp4.partial"));
+  EXPECT_NE(r.output.find("ffmpeg was not found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tools/make-video.py " + t / "out/frames"), std::string::npos) << r.output;
+}
+
+TEST(VideoCli, InterruptedRunLeavesOnlyCompleteFrames) {
+  std::string why;
+  if (!renderer_available(why)) GTEST_SKIP() << "no renderer: " << why;
+  TempDir t;
+  std::ofstream(t / "tiny.json") << tiny_scene(5.0);
+  const std::string out = t / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string scene = t / "tiny.json";
+    execl(DFPBF_BINARY, DFPBF_BINARY, "run", scene.c_str(), "--backend", "cpu", "--quiet", "--fps", "100",
+          "--width", "320", "--height", "240", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Interrupt once a few frames are on the disk.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out + "/frames/frame_00003.png") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto names = check_frames(out + "/frames", 320, 240);
+  EXPECT_GE(names.size(), 4u);
+  EXPECT_FALSE(fs::exists(out + "/run.json"));
+  EXPECT_FALSE(fs::exists(out + "/video.mp4"));
+}
+
+// --- tools/make-video.py --------------------------------------------------------------------
+
+TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
+  const bool ffmpeg = on_path("ffmpeg"), cv2 = have_cv2();
+  if (!ffmpeg && !cv2) GTEST_SKIP() << "neither ffmpeg (not on the PATH) nor Python's OpenCV (no cv2) is available";
+  TempDir t;
+  fs::create_directories(t / "frames");
+  constexpr int W = 81, H = 47, N = 6;  // odd: the script pads
+  for (int k = 0; k < N; ++k) {
+    std::vector<uint8_t> px(std::size_t(W) * H * 4, 255);
+    for (std::size_t i = 0; i < px.size(); i += 4) px[i] = static_cast<uint8_t>(40 * k);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    write_png_rgba(t / ("frames/" + std::string(name)), W, H, px, false);
+  }
+  const ShellResult r = shell("python3 " DFPBF_SOURCE_DIR "/tools/make-video.py " + t / "frames" + " " + t / "v.mp4" +
+                      " --fps 24");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(t / "v.mp4"));
+  EXPECT_FALSE(fs::exists(t / "v.mp4.partial"));
+  EXPECT_GT(fs::file_size(t / "v.mp4"), 100u);
+  if (ffmpeg) {
+    EXPECT_NE(r.output.find("libx264"), std::string::npos) << r.output;
+    if (on_path("ffprobe")) {
+      EXPECT_EQ(probe(t / "v.mp4"), "h264,82,48,yuv420p,6");
+    }
+  } else {
+    EXPECT_NE(r.output.find("OpenCV"), std::string::npos) << r.output;
+  }
+}
+
+TEST(MakeVideoScript, NamesBothToolsWhenNeitherIsThere) {
+  if (have_cv2()) GTEST_SKIP() << "Python's OpenCV is installed: the script would use it";
+  TempDir t;
+  fs::create_directories(t / "frames");
+  std::vector<uint8_t> px(8 * 8 * 4, 128);
+  write_png_rgba(t / "frames/frame_00000.png", 8, 8, px, false);
+  const std::string python = shell("python3 -c 'import sys; print(sys.executable)'").output;
+  ASSERT_FALSE(python.empty());
+  const ShellResult r = shell("PATH=/nonexistent-dfpbf " + python.substr(0, python.find('\n')) +
+                      " " DFPBF_SOURCE_DIR "/tools/make-video.py " + t / "frames" + " " + t / "v.mp4");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("ffmpeg"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("OpenCV"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "v.mp4"));
+}
+
+#endif
