@@ -90,10 +90,12 @@ if has bench; then
 fi
 
 radii=()
-has scale1m && radii=(0.01043)
-has scale && radii=(0.01627 0.01043 0.00657 0.00484)
+# r = 1/(2k): every extent of the block and the box is a whole number of lattice spacings, so the
+# lattice keeps one spacing from the walls (282k, 1.0M, 4.0M, 9.8M fluid particles).
+has scale1m && radii=(0.010638)
+has scale && radii=(0.016129 0.010638 0.0067568 0.005)
 if [ ${#radii[@]} -gt 0 ]; then
-  # The 73.4k dam break with a smaller radius: the same box and block, N ~ (0.025 / r)^3 * 73.4k.
+  # The 73.4k dam break with a smaller radius: the same box and block.
   for r in "${radii[@]}"; do
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
