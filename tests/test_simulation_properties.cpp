@@ -9,6 +9,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+
+#include "scene/scene_loader.h"
 
 using namespace dfpbf;
 
@@ -213,6 +216,33 @@ TEST(EngineSimulation, NanIsReportedWithStepAndId) {
     EXPECT_NE(m.find("particle 5"), std::string::npos) << m;
     EXPECT_NE(m.find("NaN"), std::string::npos) << m;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Every shipped scene starts calmly: after its first steps from rest no particle moves faster
+// than gravity and the first solves can explain (a start lattice too close to a wall makes the
+// first over-relaxed solve throw particles out at tens of m/s).
+TEST(EngineSimulation, ShippedScenesStartCalmly) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(DFPBF_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    ++scenes;
+    const std::string path = entry.path().string();
+    Scene s = load_scene(path, {{"time.steps", "3"}});
+    Simulation sim = test::make_simulation(s);
+    double vmax = 0.0;
+    try {
+      for (int k = 0; k < 3; ++k) vmax = std::max(vmax, sim.step().velocity_max);
+    } catch (const SimulationError& e) {
+      ADD_FAILURE() << path << ": " << e.what();
+      continue;
+    }
+    EXPECT_LT(vmax, 1.0) << path;
+  }
+  EXPECT_GE(scenes, 7);
 }
 
 }  // namespace
