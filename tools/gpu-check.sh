@@ -34,7 +34,9 @@ if has build; then
 fi
 
 if has test; then
-  (cd $BUILD && ctest --output-on-failure -j8 >"$OUT/ctest.log" 2>&1)
+  # Eight test processes with 2 OpenMP threads each: with 16 threads each, the CPU tests spin
+  # against each other and take minutes (seen on the H100 host: 540 s for one test).
+  (cd $BUILD && OMP_NUM_THREADS=2 timeout 300 ctest --output-on-failure -j8 >"$OUT/ctest.log" 2>&1)
   note "tests: $(grep -E 'tests passed' "$OUT/ctest.log" || echo 'no summary')"
   grep -E '\(Skipped\)|\(Failed\)' "$OUT/ctest.log" | sed 's/^/   /' | head -20
   (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' >"$OUT/gpu-tests.log" 2>&1)
