@@ -4,7 +4,8 @@
 # the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
 #   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale
 #   (default: all but scale, which times 250k, 1M, 4M and 10M)
-# Needs: .deps/debs/*.deb (tools/fetch-gpu-deps.sh fetches them on a machine with the registry).
+# Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
+# registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-/tmp/dfpbf-gpu-out}
@@ -18,9 +19,18 @@ export PATH="/usr/local/cuda/bin:$PATH"
 BUILD=build-gpu
 BIN=$BUILD/dfpbf
 
+# The carried GLAD generator (python3-glad) and its Python modules, for the renderer.
+export PATH="$PWD/.deps/root/usr/bin:$PATH"
+export PYTHONPATH="$PWD/.deps/root/usr/lib/python3/dist-packages${PYTHONPATH:+:$PYTHONPATH}"
+
 if has build; then
   mkdir -p .deps/root
   for f in .deps/debs/*.deb; do dpkg -x "$f" .deps/root; done
+  # The GL/EGL loader libraries the NVIDIA EGL driver needs (../shared/GPU-MACHINE.md).
+  if ls .gl/*.deb >/dev/null 2>&1; then
+    for f in .gl/*.deb; do dpkg -x "$f" /; done
+    ldconfig
+  fi
   t0=$(date +%s)
   if cmake -S . -B $BUILD -DCMAKE_BUILD_TYPE=Release -DDFPBF_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
        -DCMAKE_PREFIX_PATH="$PWD/.deps/root/usr" >"$OUT/configure.log" 2>&1 &&
