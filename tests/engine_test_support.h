@@ -58,4 +58,28 @@ inline void round_to_float(std::vector<glm::dvec3>& v) {
   for (auto& p : v) p = glm::dvec3(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
 }
 
+// Fresh random inputs for the phase tests: a jittered, slightly compressed lattice (spacing
+// 0.96 * 2r, so that many constraints are active) with random velocities, in the scene's box
+// (at least 0.6 x 0.5 x 0.45 m), with the box's boundary particles; all rounded to float so that
+// every solver sees bit-equal inputs.
+inline InitialState random_compressed_state(const Scene& scene, unsigned seed) {
+  const double r = scene.particle_radius;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.15 * r, 0.15 * r);
+  std::normal_distribution<double> speed(0.0, 0.5);
+  InitialState st;
+  const double s = 2.0 * r * 0.96;
+  for (double x = 0.06; x < 0.55; x += s)
+    for (double y = 0.06; y < 0.45; y += s)
+      for (double z = 0.03; z < 0.42; z += s) {
+        st.fluid_positions.push_back({x + jitter(rng), y + jitter(rng), z + jitter(rng)});
+        st.fluid_velocities.push_back({speed(rng), speed(rng), speed(rng)});
+      }
+  st.boundary_positions = sample_box_surface(scene.container, r);
+  round_to_float(st.fluid_positions);
+  round_to_float(st.fluid_velocities);
+  round_to_float(st.boundary_positions);
+  return st;
+}
+
 }  // namespace dfpbf::test

@@ -36,27 +36,6 @@ std::unique_ptr<Backend> make_gpu(const Scene& scene, const InitialState& st) {
                            test::to_vec3s(st.fluid_velocities), test::to_vec3s(st.boundary_positions), 0);
 }
 
-// A jittered, slightly compressed lattice with random velocities in a box: fresh every run.
-InitialState random_state(const Scene& scene, unsigned seed) {
-  const double r = scene.particle_radius;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.15 * r, 0.15 * r);
-  std::normal_distribution<double> speed(0.0, 0.5);
-  InitialState st;
-  const double s = 2.0 * r * 0.96;
-  for (double x = 0.06; x < 0.55; x += s)
-    for (double y = 0.06; y < 0.45; y += s)
-      for (double z = 0.03; z < 0.42; z += s) {
-        st.fluid_positions.push_back({x + jitter(rng), y + jitter(rng), z + jitter(rng)});
-        st.fluid_velocities.push_back({speed(rng), speed(rng), speed(rng)});
-      }
-  st.boundary_positions = sample_box_surface(scene.container, r);
-  test::round_to_float(st.fluid_positions);
-  test::round_to_float(st.fluid_velocities);
-  test::round_to_float(st.boundary_positions);
-  return st;
-}
-
 double max_rel(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double num = 0.0, den = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -103,7 +82,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     scene.solver.scorr_k = method == Method::pbf ? 0.1 : 0.0;
     const unsigned seed = static_cast<unsigned>(std::random_device{}());
     SCOPED_TRACE("seed " + std::to_string(seed) + ", method " + to_string(method));
-    const InitialState st = random_state(scene, seed);
+    const InitialState st = test::random_compressed_state(scene, seed);
     auto cpu = test::make_cpu_backend(scene, st);
     auto gpu = make_gpu(scene, st);
     const float dt = 0.005f, omega = 0.1f;
@@ -166,7 +145,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
 TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
   const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
-  const InitialState st = random_state(scene, static_cast<unsigned>(std::random_device{}()));
+  const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
   auto gpu = make_gpu(scene, st);
   gpu->predict(0.0f);
   ASSERT_FALSE(gpu->build_neighbourhoods().found);

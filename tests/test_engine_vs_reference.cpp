@@ -70,21 +70,7 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   // Fresh random inputs every run of the test: the seed comes from the clock, and is printed.
   const unsigned seed = static_cast<unsigned>(std::random_device{}());
   SCOPED_TRACE("seed " + std::to_string(seed));
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.15 * r, 0.15 * r);
-  std::normal_distribution<double> speed(0.0, 0.5);
-  InitialState st;
-  const double s = 2.0 * r * 0.96;  // slightly compressed, so that many constraints are active
-  for (double x = 0.06; x < 0.55; x += s)
-    for (double y = 0.06; y < 0.45; y += s)
-      for (double z = 0.03; z < 0.42; z += s) {
-        st.fluid_positions.push_back({x + jitter(rng), y + jitter(rng), z + jitter(rng)});
-        st.fluid_velocities.push_back({speed(rng), speed(rng), speed(rng)});
-      }
-  st.boundary_positions = sample_box_surface(scene.container, r);
-  test::round_to_float(st.fluid_positions);
-  test::round_to_float(st.fluid_velocities);
-  test::round_to_float(st.boundary_positions);
+  const InitialState st = test::random_compressed_state(scene, seed);
   const std::size_t n = st.fluid_positions.size();
   ASSERT_GT(n, 500u);
 
