@@ -1,6 +1,7 @@
 // The dfpbf program end to end: exit codes, messages that name the file and key, and outputs
 // that exist only for finished runs.
 #include "engine/device_query.h"
+#include "process_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -15,44 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Result run_dfpbf(const std::string& args) {
-  const std::string cmd = std::string(DFPBF_BINARY) + " " + args + " 2>&1";
-  Result r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / ("dfpbf_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using Result = dfpbf::test::CommandResult;
+using dfpbf::test::read_file;
+using dfpbf::test::run_dfpbf;
+using dfpbf::test::TempDir;
 
 // A tiny dam break (about 300 particles) so that the program runs in a fraction of a second.
 std::string tiny_scene(const std::string& solver_extra = "", const std::string& velocity = "[0, 0, 0]") {

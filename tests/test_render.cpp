@@ -7,6 +7,8 @@
 
 #include "render/colour_map.h"
 #include "render/frame_renderer.h"
+#include "render_test_support.h"
+#include "process_test_support.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #define STB_IMAGE_STATIC
@@ -30,23 +32,11 @@
 
 namespace fs = std::filesystem;
 using namespace dfpbf::render;
+using dfpbf::test::is_background;
+using dfpbf::test::make_renderer;
+using dfpbf::test::pixel;
 
 namespace {
-
-// The renderer, or a skip saying why there is none (no EGL on this machine).
-std::unique_ptr<FrameRenderer> make_renderer(int w, int h, std::string& why) {
-  try {
-    return std::make_unique<FrameRenderer>(w, h);
-  } catch (const RenderError& e) {
-    why = e.what();
-    return nullptr;
-  }
-}
-
-#define RENDERER_OR_SKIP(name, w, h)              \
-  std::string name##_why;                         \
-  auto name = make_renderer(w, h, name##_why);    \
-  if (!name) GTEST_SKIP() << "no renderer: " << name##_why
 
 Camera test_camera() {
   Camera c;
@@ -72,12 +62,6 @@ std::array<int, 2> expected_pixel(const Camera& c, const Float3& p, int w, int h
   return {static_cast<int>(std::floor(x)), static_cast<int>(std::floor(h - y))};
 }
 
-std::array<float, 3> pixel(const FrameRenderer& r, int col, int row) {
-  const auto& px = r.pixels();
-  const std::size_t i = (static_cast<std::size_t>(row) * r.width() + col) * 4;
-  return {px[i] / 255.0f, px[i + 1] / 255.0f, px[i + 2] / 255.0f};
-}
-
 int dominant(const std::array<float, 3>& c) {
   return static_cast<int>(std::max_element(c.begin(), c.end()) - c.begin());
 }
@@ -88,12 +72,6 @@ float chroma_distance(const std::array<float, 3>& a, const std::array<float, 3>&
   float d = 0;
   for (int k = 0; k < 3; ++k) d += std::abs(a[k] / sa - b[k] / sb);
   return d;
-}
-
-bool is_background(const std::array<float, 3>& c) {
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(c[k] - kBackground[k]) > 2.5f / 255.0f) return false;
-  return true;
 }
 
 }  // namespace
@@ -219,33 +197,10 @@ TEST(Render, WritesAReadablePng) {
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string output;
-};
-
-CliRun run_dfpbf(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + (env.empty() ? "" : " ") + std::string(DFPBF_BINARY) + " " + args + " 2>&1";
-  CliRun r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() / ("dfpbf_render_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& n) const { return (path / n).string(); }
+using CliRun = dfpbf::test::CommandResult;
+using dfpbf::test::run_dfpbf;
+struct TempDir : dfpbf::test::TempDir {
+  TempDir() : dfpbf::test::TempDir("dfpbf_render_cli") {}
 };
 
 // About 300 particles, 0.2 s of fixed 5 ms steps.

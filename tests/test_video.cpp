@@ -10,6 +10,8 @@
 #include "render/overlay.h"
 #include "render/png_queue.h"
 #include "render/png_writer.h"
+#include "render_test_support.h"
+#include "process_test_support.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #define STB_IMAGE_STATIC
@@ -34,34 +36,11 @@
 
 namespace fs = std::filesystem;
 using namespace dfpbf::render;
+using dfpbf::test::is_background;
+using dfpbf::test::make_renderer;
+using dfpbf::test::pixel;
 
 namespace {
-
-std::unique_ptr<FrameRenderer> make_renderer(int w, int h, std::string& why) {
-  try {
-    return std::make_unique<FrameRenderer>(w, h);
-  } catch (const RenderError& e) {
-    why = e.what();
-    return nullptr;
-  }
-}
-
-#define RENDERER_OR_SKIP(name, w, h)           \
-  std::string name##_why;                      \
-  auto name = make_renderer(w, h, name##_why); \
-  if (!name) GTEST_SKIP() << "no renderer: " << name##_why
-
-std::array<float, 3> pixel(const FrameRenderer& r, int col, int row) {
-  const auto& px = r.pixels();
-  const std::size_t i = (static_cast<std::size_t>(row) * r.width() + col) * 4;
-  return {px[i] / 255.0f, px[i + 1] / 255.0f, px[i + 2] / 255.0f};
-}
-
-bool is_background(const std::array<float, 3>& c) {
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(c[k] - kBackground[k]) > 2.5f / 255.0f) return false;
-  return true;
-}
 
 float distance(const std::array<float, 3>& a, const Rgb& b) {
   return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
@@ -84,35 +63,14 @@ std::vector<uint8_t> region(const FrameRenderer& r, const PixelRect& rect) {
   return out;
 }
 
-struct ShellResult {
-  int code;
-  std::string output;
-};
-
-ShellResult shell(const std::string& cmd) {
-  ShellResult r{-1, ""};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ShellResult = dfpbf::test::CommandResult;
+inline ShellResult shell(const std::string& cmd) { return dfpbf::test::run_shell(cmd); }
 
 bool on_path(const std::string& program) { return shell("command -v " + program + " >/dev/null").code == 0; }
 bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() / ("dfpbf_video_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& n) const { return (path / n).string(); }
+struct TempDir : dfpbf::test::TempDir {
+  TempDir() : dfpbf::test::TempDir("dfpbf_video") {}
 };
 
 // codec_name,pix_fmt,width,height,frames of the first video stream, counted by decoding.
