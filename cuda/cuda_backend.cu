@@ -38,9 +38,6 @@ namespace {
 constexpr int kThreads = kReduceThreads;
 inline unsigned blocks_for(uint32_t n) { return (n + kThreads - 1) / kThreads; }
 constexpr uint32_t kNone = 0xffffffffu;
-// Must match the CPU backend: cells a hair wider than h (see cpu_backend.cpp) and two margin cells.
-constexpr float kCellOverSupport = 1.0f + 1e-4f;
-constexpr int kGridMarginCells = 2;
 
 // ---- kernels: each one thread per particle around one per-particle function ----
 
@@ -190,8 +187,7 @@ class CudaBackend final : public Backend {
   CudaBackend(const EngineConfig& config, const std::vector<Vec3>& fluid_x, const std::vector<Vec3>& fluid_v,
               const std::vector<Vec3>& boundary_x, int device)
       : config_(config),
-        geometry_(make_grid_geometry(config.container_min, config.container_max, config.kernel.h * kCellOverSupport,
-                                     kGridMarginCells)),
+        geometry_(make_solver_grid(config.container_min, config.container_max, config.kernel.h)),
         n_(static_cast<uint32_t>(fluid_x.size())) {
     DFPBF_CUDA_CHECK(cudaSetDevice(device));
     cudaDeviceProp prop{};
@@ -533,15 +529,9 @@ class CudaBackend final : public Backend {
   }
 
   Neighbourhood neighbourhood() {
-    Neighbourhood nb{};
-    nb.x = xp_.data();
-    nb.fluid = NeighbourList{fluid_offsets_.data(), fluid_indices_.data()};
-    nb.boundary_x = bx_.data();
-    nb.boundary_volume = bvol_.data();
-    nb.boundary = NeighbourList{boundary_offsets_.data(), boundary_indices_.data()};
-    nb.volume = config_.fluid_volume;
-    nb.kernel = config_.kernel;
-    return nb;
+    return Neighbourhood{xp_.data(), NeighbourList{fluid_offsets_.data(), fluid_indices_.data()}, bx_.data(),
+                         bvol_.data(), NeighbourList{boundary_offsets_.data(), boundary_indices_.data()},
+                         config_.fluid_volume, config_.kernel};
   }
 
   EngineConfig config_;

@@ -86,7 +86,7 @@ TEST(EngineGrid, RandomPointsWithNegativeCoordinatesMatchBruteForce) {
 TEST(EngineGrid, PointsOnCellFacesMatchBruteForce) {
   const float h = 0.1f;
   const Vec3 lo{-0.5f, -0.5f, -0.5f}, hi{0.5f, 0.5f, 0.5f};
-  const GridGeometry g = make_grid_geometry(lo, hi, h * (1.0f + 1e-4f), 2);
+  const GridGeometry g = make_solver_grid(lo, hi, h);  // the backends' own grid
   std::vector<Vec3> fluid, boundary;
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-0.45f, 0.45f);

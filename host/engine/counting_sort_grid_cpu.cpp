@@ -19,6 +19,10 @@ GridGeometry make_grid_geometry(Vec3 container_min, Vec3 container_max, float ce
   return g;
 }
 
+GridGeometry make_solver_grid(Vec3 container_min, Vec3 container_max, float support_radius) {
+  return make_grid_geometry(container_min, container_max, support_radius * (1.0f + 1e-4f), 2);
+}
+
 long CountingSortGridCpu::sort(const GridGeometry& geometry, const std::vector<Vec3>& positions) {
   const std::size_t n = positions.size();
   const uint32_t cells = geometry.cell_count();

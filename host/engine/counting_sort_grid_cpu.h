@@ -13,6 +13,13 @@ namespace dfpbf {
 // The grid over the container grown by `margin_cells` cells of size `cell_size` on every side.
 GridGeometry make_grid_geometry(Vec3 container_min, Vec3 container_max, float cell_size, int margin_cells);
 
+// The grid both backends solve on: cells of h (1 + 1e-4) and two cells of margin. Cells a hair
+// wider than h because floor() of rounded coordinates can put two points less than h apart (at
+// cell faces) two cells apart; with the wider cells such a pair is always farther than h. Two
+// margin cells because particles may overshoot the container by up to a support radius before the
+// escape check stops the run, and the 27-cell scan needs one more.
+GridGeometry make_solver_grid(Vec3 container_min, Vec3 container_max, float support_radius);
+
 class CountingSortGridCpu {
  public:
   // Sorts the keys of `positions`. Returns the index of the first particle outside the grid,

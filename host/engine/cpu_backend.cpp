@@ -18,14 +18,6 @@ namespace dfpbf {
 
 namespace {
 
-// Two cells of margin: particles may overshoot the container by up to a support radius before
-// the escape check stops the run, and the 27-cell scan needs one more.
-constexpr int kGridMarginCells = 2;
-// Cells a hair wider than h: floor() of rounded coordinates can put two points less than h
-// apart (by float rounding, at cell faces) two cells apart; with cells of h (1 + 1e-4) such a
-// pair is always farther than h.
-constexpr float kCellOverSupport = 1.0f + 1e-4f;
-
 // Builds compressed neighbour rows: count, exclusive scan, fill. The fill order is the grid's
 // scan order, so the rows do not depend on the number of threads.
 template <class Visit>
@@ -54,7 +46,7 @@ void build_rows(long n, std::vector<uint32_t>& counts, std::vector<uint32_t>& of
 CpuBackend::CpuBackend(const EngineConfig& config, const std::vector<Vec3>& fluid_x,
                        const std::vector<Vec3>& fluid_v, const std::vector<Vec3>& boundary_x)
     : config_(config),
-      geometry_(make_grid_geometry(config.container_min, config.container_max, config.kernel.h * kCellOverSupport, kGridMarginCells)),
+      geometry_(make_solver_grid(config.container_min, config.container_max, config.kernel.h)),
       x_(fluid_x),
       xp_(fluid_x),
       v_(fluid_v) {
@@ -89,15 +81,9 @@ std::string CpuBackend::name() const {
 }
 
 Neighbourhood CpuBackend::neighbourhood() const {
-  Neighbourhood nb{};
-  nb.x = xp_.data();
-  nb.fluid = NeighbourList{fluid_offsets_.data(), fluid_indices_.data()};
-  nb.boundary_x = bx_.data();
-  nb.boundary_volume = bvol_.data();
-  nb.boundary = NeighbourList{boundary_offsets_.data(), boundary_indices_.data()};
-  nb.volume = config_.fluid_volume;
-  nb.kernel = config_.kernel;
-  return nb;
+  return Neighbourhood{xp_.data(), NeighbourList{fluid_offsets_.data(), fluid_indices_.data()}, bx_.data(),
+                       bvol_.data(), NeighbourList{boundary_offsets_.data(), boundary_indices_.data()},
+                       config_.fluid_volume, config_.kernel};
 }
 
 void CpuBackend::predict(float dt) {
