@@ -1,7 +1,8 @@
 // The CUDA backend: particle state lives on the GPU for the whole run; every kernel is a thin
 // wrapper around the per-particle functions of cuda/physics/ (the CPU backend runs the same
-// ones). The host reads back only what the algorithm needs: a sum and a maximum per solver
-// iteration for the stop rules, the neighbour-list length once a step, and the output asked for.
+// ones). The host reads back only what the algorithm needs: the stop rules are decided on the
+// device and read back once per batch of solver iterations, the neighbour-list length once a
+// step, and the output asked for.
 #include "engine/cuda_backend.h"
 
 #include "cuda/core/cuda_check.cuh"
@@ -14,13 +15,18 @@
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
+#include "cuda/physics/stop_rule.cuh"
 #include "cuda/physics/time_integration.cuh"
+#include "cuda/warp_lanes.cuh"
 #include "engine/counting_sort_grid_cpu.h"
 
 #include <cub/device/device_scan.cuh>
 
 #include <algorithm>
+#include <climits>
+#include <cstdlib>
 #include <string>
+#include <type_traits>
 
 namespace dfpbf {
 
@@ -34,6 +40,39 @@ __global__ void reduce_partials_kernel(const SumMaxD* partial, int n, SumMaxD* t
 }
 
 namespace {
+
+// One solve (Algorithm A1 or A2) on the device. Every kernel of iteration k runs only while
+// k <= last; the reduction of iteration k evaluates the stop rule and sets last = k when the
+// solve is done, so the corrections of that iteration still run and the next iteration's
+// kernels return at once. The host enqueues iterations in batches and reads this back once a
+// batch instead of waiting for every iteration's error.
+struct SolveControl {
+  int last;
+  int unused;
+  double error;
+  double max;
+};
+
+__global__ void start_solve_kernel(SolveControl* c) { *c = SolveControl{INT_MAX, 0, 0.0, 1.0}; }
+
+// partial[0..n) -> total, then the stop rule on error = scale * sum / particles.
+__global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD* total, SolveControl* c, int k,
+                                         StopRule rule, double scale, uint32_t particles) {
+  if (k > c->last) return;
+  double sum = 0.0, max = -1e300;
+  for (int b = threadIdx.x; b < n; b += blockDim.x) {
+    sum += partial[b].sum;
+    max = partial[b].max > max ? partial[b].max : max;
+  }
+  block_reduce_store(sum, max, total);
+  if (threadIdx.x == 0) {
+    const SumMaxD t = *total;
+    const double error = scale * t.sum / particles;
+    c->error = error;
+    c->max = t.max;
+    if (!keep_iterating(rule, error, k + 1)) c->last = k;
+  }
+}
 
 constexpr int kThreads = kReduceThreads;
 inline unsigned blocks_for(uint32_t n) { return (n + kThreads - 1) / kThreads; }
@@ -82,19 +121,43 @@ __global__ void fill_neighbours_kernel(GridView fluid, GridView boundary, uint32
   for_each_point_near(boundary, p, h2, [&](uint32_t b) { boundary_indices[kb++] = b; });
 }
 
+// A kernel that walks neighbour rows runs L threads a particle (WarpLanes<L>). Thread t serves
+// particle t / L; the groups past the last particle repeat it, because every lane of a warp
+// must take part in the group sums, and write nothing.
+template <int L>
+struct ParticleLanes {
+  uint32_t particle;  // the particle served, in range
+  bool writes;        // this thread stores the result (lane 0 of a group with a real particle)
+  WarpLanes<L> lanes;
+};
+template <int L>
+__device__ inline ParticleLanes<L> particle_lanes(uint32_t n) {
+  const uint32_t t = blockIdx.x * blockDim.x + threadIdx.x;
+  const uint32_t i = t / L;
+  const uint32_t lane = t % L;
+  return ParticleLanes<L>{i < n ? i : n - 1, i < n && lane == 0, WarpLanes<L>{lane}};
+}
+
+template <int L>
 __global__ void alpha_kernel(Neighbourhood nb, uint32_t n, float eps, float* alpha) {
-  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) alpha[i] = alpha_factor(i, nb, eps);
+  const ParticleLanes<L> p = particle_lanes<L>(n);
+  const float a = alpha_factor(p.particle, nb, eps, p.lanes);
+  if (p.writes) alpha[p.particle] = a;
 }
 
 // Algorithm A1 lines 4-7, with the block's share of the error (sum of max(C, 0), max rho).
+template <int L>
 __global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequality, bool recompute_alpha, float eps,
-                                      float* alpha, float* lambda, float* density, SumMaxD* partial) {
-  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+                                      float* alpha, float* lambda, float* density, SumMaxD* partial,
+                                      const SolveControl* control, int k) {
+  if (k > control->last) return;  // the same for the whole grid
+  const ParticleLanes<L> p = particle_lanes<L>(n);
+  const float rho = density_ratio(p.particle, nb, p.lanes);
+  const float a = recompute_alpha ? alpha_factor(p.particle, nb, eps, p.lanes) : 0.0f;
   double err = 0.0, rmax = -1e300;
-  if (i < n) {
-    const float rho = density_ratio(i, nb);
-    if (recompute_alpha) alpha[i] = alpha_factor(i, nb, eps);
+  if (p.writes) {
+    const uint32_t i = p.particle;
+    if (recompute_alpha) alpha[i] = a;
     const float c = rho - 1.0f;
     density[i] = rho;
     lambda[i] = constraint_lambda(c, alpha[i], inequality);
@@ -104,19 +167,28 @@ __global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequal
   block_reduce_store(err, rmax, partial);
 }
 
+// Eq. (12), or eq. (20) with lambda^v: every correction from the same positions (Jacobi).
+template <int L>
 __global__ void correction_kernel(Neighbourhood nb, uint32_t n, const float* lambda, TensileCorrection scorr,
-                                  Vec3* delta) {
-  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) delta[i] = constraint_correction(i, nb, lambda, scorr);
+                                  Vec3* delta, const SolveControl* control, int k) {
+  if (k > control->last) return;
+  const ParticleLanes<L> p = particle_lanes<L>(n);
+  const Vec3 d = constraint_correction(p.particle, nb, lambda, scorr, p.lanes);
+  if (p.writes) delta[p.particle] = d;
 }
 
 // Line 11: x* += (1 + omega) dx (eq. 13), with the container's collision response.
-__global__ void apply_position_kernel(Vec3* xp, const Vec3* delta, uint32_t n, float scale, ContainerClamp clamp) {
+__global__ void apply_position_kernel(Vec3* xp, const Vec3* delta, uint32_t n, float scale, ContainerClamp clamp,
+                                      const SolveControl* control, int k) {
+  if (k > control->last) return;
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) xp[i] = clamp_to_container(xp[i] + scale * delta[i], clamp);
 }
 
-__global__ void add_scaled_kernel(Vec3* target, const Vec3* delta, uint32_t n, float scale) {
+// target += scale * delta; inside a solve (control set) only while iteration k runs.
+__global__ void add_scaled_kernel(Vec3* target, const Vec3* delta, uint32_t n, float scale,
+                                  const SolveControl* control, int k) {
+  if (control && k > control->last) return;
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) target[i] += scale * delta[i];
 }
@@ -126,19 +198,24 @@ __global__ void velocity_update_kernel(const Vec3* x, const Vec3* xp, Vec3* v, u
   if (i < n) v[i] = velocity_from_positions(x[i], xp[i], inv_dt);
 }
 
+template <int L>
 __global__ void viscosity_kernel(Neighbourhood nb, uint32_t n, const Vec3* v, const float* density, float dt, float nu,
                                  Vec3* delta) {
-  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) delta[i] = viscosity_delta(i, nb, v, density, dt, nu);
+  const ParticleLanes<L> p = particle_lanes<L>(n);
+  const Vec3 d = viscosity_delta(p.particle, nb, v, density, dt, nu, p.lanes);
+  if (p.writes) delta[p.particle] = d;
 }
 
 // Algorithm A2: C^v (eq. 14) and lambda^v (eq. 19) with the step's alpha.
+template <int L>
 __global__ void divergence_lambda_kernel(Neighbourhood nb, uint32_t n, const Vec3* v, const float* alpha, float* lambda,
-                                         float* divergence, SumMaxD* partial) {
-  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+                                         float* divergence, SumMaxD* partial, const SolveControl* control, int k) {
+  if (k > control->last) return;
+  const ParticleLanes<L> p = particle_lanes<L>(n);
+  const float cv = velocity_divergence(p.particle, nb, v, p.lanes);
   double err = 0.0;
-  if (i < n) {
-    const float cv = velocity_divergence(i, nb, v);
+  if (p.writes) {
+    const uint32_t i = p.particle;
     divergence[i] = cv;
     lambda[i] = constraint_lambda(cv, alpha[i], true);
     err = cv > 0.0f ? cv : 0.0f;
@@ -239,8 +316,10 @@ class CudaBackend final : public Backend {
     boundary_count_n_.resize(n_ + 1);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
-    partial_.resize(blocks_for(n_) + 1);
+    lanes_ = choose_lanes();
+    partial_.resize(blocks_for(n_ * static_cast<uint32_t>(lanes_)) + 1);
     total_.resize(1);
+    control_.resize(1);
     fault_.resize(1);
     std::vector<float> ones(n_, 1.0f);
     upload(density_, ones);
@@ -256,7 +335,9 @@ class CudaBackend final : public Backend {
     cudaStreamDestroy(stream_);
   }
 
-  std::string name() const override { return "cuda (" + device_name_ + ")"; }
+  std::string name() const override {
+    return "cuda (" + device_name_ + ", " + std::to_string(lanes_) + " threads a particle)";
+  }
   uint32_t fluid_count() const override { return n_; }
   uint32_t boundary_count() const override { return boundary_count_; }
 
@@ -306,31 +387,46 @@ class CudaBackend final : public Backend {
 
   void compute_alpha() override {
     if (n_ == 0) return;
-    alpha_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(neighbourhood(), n_, config_.epsilon, alpha_.data());
+    const Neighbourhood nb = neighbourhood();
+    with_lanes([&](auto lanes) {
+      constexpr int L = decltype(lanes)::value;
+      alpha_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, config_.epsilon, alpha_.data());
+    });
     DFPBF_CUDA_LAUNCHED("alpha_kernel");
   }
 
   DensityIterationResult density_iteration(float omega) override {
-    if (n_ == 0) return {0.0, 1.0};
+    const SolveResult r = density_solve(omega, one_iteration());
+    return DensityIterationResult{r.error, r.max_density};
+  }
+
+  SolveResult density_solve(float omega, const StopRule& rule) override {
+    if (n_ == 0) return SolveResult{1, 0.0, 1.0};
     const Neighbourhood nb = neighbourhood();
-    density_lambda_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, config_.inequality, config_.recompute_alpha,
-                                                                    config_.epsilon, alpha_.data(), lambda_.data(),
-                                                                    density_.data(), partial_.data());
-    DFPBF_CUDA_LAUNCHED("density_lambda_kernel");
-    reduce_to_host();
     TensileCorrection scorr{0.0f, 1.0f, 0.0f};
     if (config_.scorr_k > 0.0f) {
       const float dq = config_.scorr_dq * config_.kernel.h;
       scorr = TensileCorrection{config_.scorr_k, config_.scorr_n, 1.0f / config_.kernel.w(dq * dq)};
     }
-    correction_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), scorr, delta_.data());
-    DFPBF_CUDA_LAUNCHED("correction_kernel");
-    apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
-                                                                    config_.clamp);
-    DFPBF_CUDA_LAUNCHED("apply_position_kernel");
-    // The error was copied behind the density kernel; the corrections run while we wait.
-    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
-    return DensityIterationResult{host_scalars_->total.sum / n_, host_scalars_->total.max};
+    const SolveControl* c = control_.data();
+    return solve(rule, density_hint_, [&](int k) {
+      with_lanes([&](auto lanes) {
+        constexpr int L = decltype(lanes)::value;
+        density_lambda_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(
+            nb, n_, config_.inequality, config_.recompute_alpha, config_.epsilon, alpha_.data(), lambda_.data(),
+            density_.data(), partial_.data(), c, k);
+      });
+      DFPBF_CUDA_LAUNCHED("density_lambda_kernel");
+      decide(rule, 1.0, k);
+      with_lanes([&](auto lanes) {
+        constexpr int L = decltype(lanes)::value;
+        correction_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), scorr, delta_.data(), c, k);
+      });
+      DFPBF_CUDA_LAUNCHED("correction_kernel");
+      apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
+                                                                      config_.clamp, c, k);
+      DFPBF_CUDA_LAUNCHED("apply_position_kernel");
+    });
   }
 
   void update_velocities(float dt) override {
@@ -341,27 +437,43 @@ class CudaBackend final : public Backend {
 
   void apply_viscosity(float dt, float nu) override {
     if (n_ == 0) return;
-    viscosity_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(neighbourhood(), n_, v_.data(), density_.data(), dt, nu,
-                                                               delta_.data());
+    const Neighbourhood nb = neighbourhood();
+    with_lanes([&](auto lanes) {
+      constexpr int L = decltype(lanes)::value;
+      viscosity_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, v_.data(), density_.data(), dt, nu,
+                                                                   delta_.data());
+    });
     DFPBF_CUDA_LAUNCHED("viscosity_kernel");
-    add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f);
+    add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f, nullptr, 0);
     DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
   }
 
   double velocity_iteration(float dt, float omega) override {
-    if (n_ == 0) return 0.0;
+    return velocity_solve(dt, omega, one_iteration()).error;
+  }
+
+  SolveResult velocity_solve(float dt, float omega, const StopRule& rule) override {
+    if (n_ == 0) return SolveResult{1, 0.0, 1.0};
     const Neighbourhood nb = neighbourhood();
-    divergence_lambda_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, v_.data(), alpha_.data(), lambda_.data(),
-                                                                       divergence_.data(), partial_.data());
-    DFPBF_CUDA_LAUNCHED("divergence_lambda_kernel");
-    reduce_to_host();
     const TensileCorrection none{0.0f, 1.0f, 0.0f};
-    correction_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), none, delta_.data());
-    DFPBF_CUDA_LAUNCHED("correction_kernel");
-    add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f + omega);
-    DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
-    DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
-    return static_cast<double>(dt) * host_scalars_->total.sum / n_;
+    const SolveControl* c = control_.data();
+    const double scale = static_cast<double>(dt);  // err^v = dt * mean(max(C^v, 0))
+    return solve(rule, velocity_hint_, [&](int k) {
+      with_lanes([&](auto lanes) {
+        constexpr int L = decltype(lanes)::value;
+        divergence_lambda_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(
+            nb, n_, v_.data(), alpha_.data(), lambda_.data(), divergence_.data(), partial_.data(), c, k);
+      });
+      DFPBF_CUDA_LAUNCHED("divergence_lambda_kernel");
+      decide(rule, scale, k);
+      with_lanes([&](auto lanes) {
+        constexpr int L = decltype(lanes)::value;
+        correction_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, lambda_.data(), none, delta_.data(), c, k);
+      });
+      DFPBF_CUDA_LAUNCHED("correction_kernel");
+      add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f + omega, c, k);
+      DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
+    });
   }
 
   FinishResult finish_step() override {
@@ -464,7 +576,8 @@ class CudaBackend final : public Backend {
   }
 
   std::size_t device_bytes() const override {
-    std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes();
+    std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
+                        control_.bytes();
     for (const auto* b : {&x_, &xp_, &v_, &delta_, &scratch_, &bx_}) total += b->bytes();
     for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_count_, &boundary_count_n_, &fluid_offsets_,
                           &boundary_offsets_, &fluid_indices_, &boundary_indices_})
@@ -481,6 +594,7 @@ class CudaBackend final : public Backend {
 
   struct HostScalars {
     SumMaxD total;
+    SolveControl control;
     uint32_t fault;
     uint32_t fluid_total;
     uint32_t boundary_total;
@@ -507,6 +621,67 @@ class CudaBackend final : public Backend {
     if (temp > scan_temp_.size()) scan_temp_.grow(temp);
     DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, counts.data(), offsets.data(),
                                                    static_cast<int>(n_ + 1), stream_));
+  }
+
+  // Threads a particle for the neighbour-walking kernels: DFPBF_CUDA_LANES (1, 2, 4, 8 or 16)
+  // when set, for measurements; otherwise 4 (bench/RESULTS.md has the comparison).
+  static int choose_lanes() {
+    const char* env = std::getenv("DFPBF_CUDA_LANES");
+    if (!env || !*env) return 4;
+    const std::string v = env;
+    for (int l : {1, 2, 4, 8, 16})
+      if (v == std::to_string(l)) return l;
+    throw std::runtime_error("DFPBF_CUDA_LANES: expected 1, 2, 4, 8 or 16 (threads a particle), got '" + v + "'");
+  }
+
+  // Calls f(std::integral_constant<int, L>) for the chosen L, so that each kernel is compiled
+  // for every lane count and launched with the one in use.
+  template <class F>
+  void with_lanes(F&& f) const {
+    switch (lanes_) {
+      case 1: f(std::integral_constant<int, 1>{}); break;
+      case 2: f(std::integral_constant<int, 2>{}); break;
+      case 8: f(std::integral_constant<int, 8>{}); break;
+      case 16: f(std::integral_constant<int, 16>{}); break;
+      default: f(std::integral_constant<int, 4>{}); break;
+    }
+  }
+  unsigned lane_blocks() const { return blocks_for(n_ * static_cast<uint32_t>(lanes_)); }
+
+  // Iteration k's error from the blocks' partial sums, and the stop rule, on the device.
+  void decide(const StopRule& rule, double scale, int k) {
+    reduce_and_decide_kernel<<<1, kThreads, 0, stream_>>>(partial_.data(), static_cast<int>(lane_blocks()),
+                                                          total_.data(), control_.data(), k, rule, scale, n_);
+    DFPBF_CUDA_LAUNCHED("reduce_and_decide_kernel");
+  }
+
+  // Runs one solve: enqueues iterations in batches and waits once a batch for the device's
+  // decision. The first batch is as long as the last solve of this kind took (the count
+  // changes slowly from step to step); iterations enqueued past the end return at once.
+  template <class Enqueue>
+  SolveResult solve(const StopRule& rule, int& hint, Enqueue&& enqueue_iteration) {
+    start_solve_kernel<<<1, 1, 0, stream_>>>(control_.data());
+    DFPBF_CUDA_LAUNCHED("start_solve_kernel");
+    int k = 0;
+    int batch = std::clamp(hint, 1, rule.max_iterations);
+    for (;;) {
+      const int stop = std::min(rule.max_iterations, k + batch);
+      for (; k < stop; ++k) enqueue_iteration(k);
+      if (!reduced_) DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&reduced_, cudaEventDisableTiming));
+      DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->control, control_.data(), sizeof(SolveControl),
+                                       cudaMemcpyDeviceToHost, stream_));
+      DFPBF_CUDA_CHECK(cudaEventRecord(reduced_, stream_));
+      DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
+      if (host_scalars_->control.last != INT_MAX || k >= rule.max_iterations) break;
+      batch = std::max(2, hint / 8);
+    }
+    const SolveControl c = host_scalars_->control;
+    SolveResult r;
+    r.iterations = c.last != INT_MAX ? c.last + 1 : k;
+    r.error = c.error;
+    r.max_density = c.max;
+    if (rule.max_iterations > 1) hint = r.iterations;
+    return r;
   }
 
   // Reduces partial_ into total_ and starts its copy to the host; reduced_ marks its arrival.
@@ -551,6 +726,9 @@ class CudaBackend final : public Backend {
       boundary_indices_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
+  DeviceBuffer<SolveControl> control_;
+  int lanes_ = 4;
+  int density_hint_ = 1, velocity_hint_ = 1;
   DeviceBuffer<uint32_t> fault_;
 };
 

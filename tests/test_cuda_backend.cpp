@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 using namespace dfpbf;
@@ -74,9 +75,20 @@ State by_id(const State& s) {
   return o;
 }
 
+// Sets DFPBF_CUDA_LANES (threads a particle) for the backends made while it lives.
+class LanesForThisScope {
+ public:
+  explicit LanesForThisScope(const char* lanes) { setenv("DFPBF_CUDA_LANES", lanes, 1); }
+  ~LanesForThisScope() { unsetenv("DFPBF_CUDA_LANES"); }
+};
+
+// Every lane count sums each neighbour row in its own order, so each is checked.
 TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
   REQUIRE_GPU();
+  for (const char* lanes : {"1", "4", "16"})
   for (Method method : {Method::rdfpbf, Method::pbf}) {
+    const LanesForThisScope use(lanes);
+    SCOPED_TRACE(std::string("threads a particle: ") + lanes);
     Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, method);
     scene.solver.viscosity = 0.01;
     scene.solver.scorr_k = method == Method::pbf ? 0.1 : 0.0;
@@ -139,6 +151,54 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     const FinishResult fc = cpu->finish_step(), fg = gpu->finish_step();
     EXPECT_NEAR(fg.velocity_max, fc.velocity_max, 1e-4 * fc.velocity_max);
     EXPECT_FALSE(fg.fault.found);
+  }
+}
+
+// The CUDA backend decides the stop rule on the device and enqueues iterations in batches; it
+// must take exactly the iterations of the host loop (one iteration a call, the host deciding),
+// and leave the same bits.
+TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const InitialState st = test::random_compressed_state(scene, seed);
+  const float dt = 0.005f, omega = 0.1f;
+  for (const StopRule rule : {StopRule{1e-4, 1, 60}, StopRule{0.0, 1, 3}, StopRule{1.0, 4, 60}}) {
+    SCOPED_TRACE("threshold " + std::to_string(rule.threshold) + ", min " + std::to_string(rule.min_iterations) +
+                 ", max " + std::to_string(rule.max_iterations));
+    auto batched = make_gpu(scene, st);
+    auto stepwise = make_gpu(scene, st);
+    SolveResult d[2], v[2];
+    int k = 0;
+    for (Backend* b : {batched.get(), stepwise.get()}) {
+      b->predict(dt);
+      ASSERT_FALSE(b->build_neighbourhoods().found);
+      b->compute_alpha();
+      d[k] = k == 0 ? b->density_solve(omega, rule) : b->Backend::density_solve(omega, rule);
+      b->update_velocities(dt);
+      const StopRule vrule{rule.threshold * 1e-2, rule.min_iterations, rule.max_iterations};
+      v[k] = k == 0 ? b->velocity_solve(dt, omega, vrule) : b->Backend::velocity_solve(dt, omega, vrule);
+      ++k;
+    }
+    EXPECT_EQ(d[0].iterations, d[1].iterations);
+    EXPECT_EQ(d[0].error, d[1].error);
+    EXPECT_EQ(d[0].max_density, d[1].max_density);
+    EXPECT_EQ(v[0].iterations, v[1].iterations);
+    EXPECT_EQ(v[0].error, v[1].error);
+    EXPECT_GE(d[0].iterations, rule.min_iterations);
+    EXPECT_LE(d[0].iterations, rule.max_iterations);
+    if (rule.threshold == 1e-4) {
+      EXPECT_GT(d[0].iterations, 3) << "the compressed start should take several iterations";
+    } else if (rule.threshold == 0.0) {
+      EXPECT_EQ(d[0].iterations, 3);
+    } else {
+      EXPECT_EQ(d[0].iterations, 4);
+    }
+    const State a = state_of(*batched), b = state_of(*stepwise);
+    ASSERT_EQ(a.id, b.id);
+    EXPECT_EQ(0, std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(Vec3)));
+    EXPECT_EQ(0, std::memcmp(a.v.data(), b.v.data(), a.v.size() * sizeof(Vec3)));
   }
 }
 

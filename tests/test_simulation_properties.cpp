@@ -139,6 +139,33 @@ TEST(EngineSimulation, DivergenceSolverLowersTheDivergenceError) {
   EXPECT_LT(last, 0.5 * first);
 }
 
+// The solve loop of every backend (Backend::density_solve) under the stop rule of Algorithm A1:
+// the minimum and the maximum hold, and it stops at the first iteration whose error meets eta.
+TEST(EngineSimulation, SolveLoopHonoursTheStopRule) {
+  const Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  const InitialState st = test::random_compressed_state(s, 7u);
+  const float dt = 0.005f;
+  auto fresh = [&] {
+    auto b = test::make_cpu_backend(s, st);
+    b->predict(dt);
+    EXPECT_FALSE(b->build_neighbourhoods().found);
+    b->compute_alpha();
+    return b;
+  };
+  EXPECT_EQ(fresh()->density_solve(0.1f, StopRule{0.0, 1, 3}).iterations, 3) << "the maximum";
+  EXPECT_EQ(fresh()->density_solve(0.1f, StopRule{1.0, 4, 60}).iterations, 4) << "the minimum";
+  // Against the same iterations run one by one.
+  auto solved = fresh();
+  const SolveResult r = solved->density_solve(0.1f, StopRule{1e-4, 1, 60});
+  ASSERT_LT(r.iterations, 60);
+  EXPECT_LE(r.error, 1e-4);
+  auto manual = fresh();
+  std::vector<double> errors;
+  for (int k = 0; k < r.iterations; ++k) errors.push_back(manual->density_iteration(0.1f).error);
+  EXPECT_EQ(errors.back(), r.error);
+  for (int k = 0; k + 1 < r.iterations; ++k) EXPECT_GT(errors[static_cast<std::size_t>(k)], 1e-4) << "iteration " << k;
+}
+
 TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
   Scene s = small_dam_break(Method::dfpbf);
   s.solver.max_density_iterations = 1000;

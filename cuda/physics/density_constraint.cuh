@@ -4,6 +4,7 @@
 
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
+#include "cuda/physics/neighbour_lanes.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 
 #include <cstdint>
@@ -11,36 +12,38 @@
 namespace dfpbf {
 
 // rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib   (eq. 5 with Akinci boundary volumes)
-DFPBF_HD inline float density_ratio(uint32_t i, const Neighbourhood& nb) {
+template <class Lanes = SingleLane>
+DFPBF_HD inline float density_ratio(uint32_t i, const Neighbourhood& nb, const Lanes& lanes = Lanes{}) {
   const Vec3 xi = nb.x[i];
-  float fluid = nb.kernel.w(0.0f);
-  for_each_neighbour(nb.fluid, i, [&](uint32_t j) { fluid += nb.kernel.w(length_squared(xi - nb.x[j])); });
+  float fluid = 0.0f;
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) { fluid += nb.kernel.w(length_squared(xi - nb.x[j])); });
   float boundary = 0.0f;
-  for_each_neighbour(nb.boundary, i, [&](uint32_t b) {
+  for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
     boundary += nb.boundary_volume[b] * nb.kernel.w(length_squared(xi - nb.boundary_x[b]));
   });
-  return nb.volume * fluid + boundary;
+  return nb.volume * (nb.kernel.w(0.0f) + lanes.sum(fluid)) + lanes.sum(boundary);
 }
 
 // alpha_i = -1 / (|sum_j V grad W_ij + sum_b V_b grad W_ib|^2 + sum_j |V grad W_ij|^2 + eps)
 // (eq. 11). Boundary particles cannot move, so they enter the first sum only.
-DFPBF_HD inline float alpha_factor(uint32_t i, const Neighbourhood& nb, float epsilon) {
+template <class Lanes = SingleLane>
+DFPBF_HD inline float alpha_factor(uint32_t i, const Neighbourhood& nb, float epsilon, const Lanes& lanes = Lanes{}) {
   const Vec3 xi = nb.x[i];
   Vec3 fluid_sum{0.0f, 0.0f, 0.0f};
   float squares = 0.0f;
-  for_each_neighbour(nb.fluid, i, [&](uint32_t j) {
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) {
     const Vec3 xij = xi - nb.x[j];
     const Vec3 g = nb.kernel.grad(xij, length_squared(xij));
     fluid_sum += g;
     squares += length_squared(g);
   });
   Vec3 boundary_sum{0.0f, 0.0f, 0.0f};
-  for_each_neighbour(nb.boundary, i, [&](uint32_t b) {
+  for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
     const Vec3 xib = xi - nb.boundary_x[b];
     boundary_sum += nb.boundary_volume[b] * nb.kernel.grad(xib, length_squared(xib));
   });
-  const Vec3 sum = nb.volume * fluid_sum + boundary_sum;
-  return -1.0f / (length_squared(sum) + nb.volume * nb.volume * squares + epsilon);
+  const Vec3 sum = nb.volume * lanes.sum(fluid_sum) + lanes.sum(boundary_sum);
+  return -1.0f / (length_squared(sum) + nb.volume * nb.volume * lanes.sum(squares) + epsilon);
 }
 
 // lambda_i = C_i alpha_i (eq. 11). The inequality constraint of DFPBF (C_i <= 0, eq. 7) acts only
@@ -59,26 +62,29 @@ struct TensileCorrection {
 
 // dx_i = sum_j V (lambda_i + lambda_j + s_corr) grad W_ij + sum_b V_b lambda_i grad W_ib   (eq. 12).
 // The same sum with lambda^v is the velocity correction of eq. (20).
+template <class Lanes = SingleLane>
 DFPBF_HD inline Vec3 constraint_correction(uint32_t i, const Neighbourhood& nb, const float* lambda,
-                                           TensileCorrection scorr) {
+                                           TensileCorrection scorr, const Lanes& lanes = Lanes{}) {
   const Vec3 xi = nb.x[i];
   const float li = lambda[i];
   Vec3 fluid{0.0f, 0.0f, 0.0f};
-  for_each_neighbour(nb.fluid, i, [&](uint32_t j) {
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) {
     const Vec3 xij = xi - nb.x[j];
     const float r2 = length_squared(xij);
     float coeff = li + lambda[j];
     if (scorr.k > 0.0f) coeff -= scorr.k * powf(nb.kernel.w(r2) * scorr.inv_w_dq, scorr.n);
     fluid += coeff * nb.kernel.grad(xij, r2);
   });
+  // lambda_i is the same for the whole lane group, so the branch is too.
   Vec3 boundary{0.0f, 0.0f, 0.0f};
   if (li != 0.0f) {
-    for_each_neighbour(nb.boundary, i, [&](uint32_t b) {
+    for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
       const Vec3 xib = xi - nb.boundary_x[b];
       boundary += nb.boundary_volume[b] * nb.kernel.grad(xib, length_squared(xib));
     });
+    boundary = lanes.sum(boundary);
   }
-  return nb.volume * fluid + li * boundary;
+  return nb.volume * lanes.sum(fluid) + li * boundary;
 }
 
 }  // namespace dfpbf

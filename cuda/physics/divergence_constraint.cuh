@@ -5,6 +5,7 @@
 
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
+#include "cuda/physics/neighbour_lanes.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 
 #include <cstdint>
@@ -12,20 +13,22 @@
 namespace dfpbf {
 
 // Static boundary particles have velocity 0, so v_ib = v_i.
-DFPBF_HD inline float velocity_divergence(uint32_t i, const Neighbourhood& nb, const Vec3* v) {
+template <class Lanes = SingleLane>
+DFPBF_HD inline float velocity_divergence(uint32_t i, const Neighbourhood& nb, const Vec3* v,
+                                          const Lanes& lanes = Lanes{}) {
   const Vec3 xi = nb.x[i];
   const Vec3 vi = v[i];
   float fluid = 0.0f;
-  for_each_neighbour(nb.fluid, i, [&](uint32_t j) {
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) {
     const Vec3 xij = xi - nb.x[j];
     fluid += dot(vi - v[j], nb.kernel.grad(xij, length_squared(xij)));
   });
   float boundary = 0.0f;
-  for_each_neighbour(nb.boundary, i, [&](uint32_t b) {
+  for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
     const Vec3 xib = xi - nb.boundary_x[b];
     boundary += nb.boundary_volume[b] * dot(vi, nb.kernel.grad(xib, length_squared(xib)));
   });
-  return nb.volume * fluid + boundary;
+  return nb.volume * lanes.sum(fluid) + lanes.sum(boundary);
 }
 
 }  // namespace dfpbf

@@ -1,6 +1,6 @@
-// The neighbour sets of one step (Algorithm A4 line 5) and the one helper every solver uses
-// to walk them. The sets are found once a step at the predicted positions; the solvers then
-// evaluate the kernel at the current positions (docs/physics.md).
+// The neighbour sets of one step (Algorithm A4 line 5); every solver walks them with
+// for_each_neighbour() of neighbour_lanes.cuh. The sets are found once a step at the predicted
+// positions; the solvers then evaluate the kernel at the current positions (docs/physics.md).
 #pragma once
 
 #include "cuda/core/host_device.cuh"
@@ -16,12 +16,6 @@ struct NeighbourList {
   const uint32_t* offsets;
   const uint32_t* indices;
 };
-
-template <class F>
-DFPBF_HD inline void for_each_neighbour(NeighbourList list, uint32_t i, F&& f) {
-  const uint32_t end = list.offsets[i + 1];
-  for (uint32_t k = list.offsets[i]; k < end; ++k) f(list.indices[k]);
-}
 
 // Everything a per-particle function needs to see around a fluid particle, passed by value.
 struct Neighbourhood {

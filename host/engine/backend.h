@@ -6,6 +6,7 @@
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/sph_kernel.cuh"
+#include "cuda/physics/stop_rule.cuh"
 #include "engine/step_report.h"
 
 #include <array>
@@ -34,6 +35,13 @@ struct EngineConfig {
 struct DensityIterationResult {
   double error;        // mean of max(C_i, 0)
   double max_density;  // max rho_i / rho0
+};
+
+// A whole solve: how many iterations ran and the last one's measurements.
+struct SolveResult {
+  int iterations = 0;
+  double error = 0.0;
+  double max_density = 1.0;  // density solver only
 };
 
 // A particle that went wrong: NaN/inf, or outside the domain.
@@ -72,6 +80,28 @@ class Backend {
   virtual void apply_viscosity(float dt, float nu) = 0;
   // Step 8, one iteration (8.1-8.5); returns err^v.
   virtual double velocity_iteration(float dt, float omega) = 0;
+  // Steps 4 and 8 whole, under the stop rule. These loops call the one-iteration functions; a
+  // backend may run them without waiting for each error (the CUDA backend decides on the device)
+  // but must give the same iterations.
+  virtual SolveResult density_solve(float omega, const StopRule& rule) {
+    SolveResult r;
+    DensityIterationResult d{0.0, 1.0};
+    do {
+      d = density_iteration(omega);
+      ++r.iterations;
+    } while (keep_iterating(rule, d.error, r.iterations));
+    r.error = d.error;
+    r.max_density = d.max_density;
+    return r;
+  }
+  virtual SolveResult velocity_solve(float dt, float omega, const StopRule& rule) {
+    SolveResult r;
+    do {
+      r.error = velocity_iteration(dt, omega);
+      ++r.iterations;
+    } while (keep_iterating(rule, r.error, r.iterations));
+    return r;
+  }
   // Step 9 and the checks.
   virtual FinishResult finish_step() = 0;
   virtual double max_speed() = 0;

@@ -105,14 +105,10 @@ StepReport Simulation::step() {
   // Line 6: the constant-density solver, Algorithm A1. The correction of the iteration whose
   // measurement meets eta is still applied, as in the algorithm.
   b.phase_begin(Phase::density);
-  int k = 0;
-  DensityIterationResult d{0.0, 0.0};
-  do {
-    d = b.density_iteration(omega);
-    ++k;
-  } while ((d.error > s.density_error || k < s.min_density_iterations) && k < s.max_density_iterations);
+  const SolveResult d =
+      b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations});
   b.phase_end(Phase::density);
-  r.density_iterations = k;
+  r.density_iterations = d.iterations;
   r.density_error = d.error;
   r.density_max = d.max_density;
 
@@ -131,14 +127,10 @@ StepReport Simulation::step() {
   // Line 11: the divergence-free solver, Algorithm A2.
   b.phase_begin(Phase::divergence);
   if (uses_divergence_solver(s.method) && s.max_velocity_iterations > 0) {
-    int kv = 0;
-    double err = 0.0;
-    do {
-      err = b.velocity_iteration(dt, omega);
-      ++kv;
-    } while ((err > s.divergence_error || kv < s.min_velocity_iterations) && kv < s.max_velocity_iterations);
-    r.velocity_iterations = kv;
-    r.divergence_error = err;
+    const SolveResult v =
+        b.velocity_solve(dt, omega, StopRule{s.divergence_error, s.min_velocity_iterations, s.max_velocity_iterations});
+    r.velocity_iterations = v.iterations;
+    r.divergence_error = v.error;
   }
   b.phase_end(Phase::divergence);
 
