@@ -2,8 +2,9 @@
 # On the GPU machine: unpack the carried packages, build with CUDA, run the whole test suite
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale
-#   (default: all but scale, which times 250k, 1M, 4M and 10M)
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes scale1m scale
+#   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests, lanes
+#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -53,6 +54,12 @@ if has test; then
   note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
 fi
 
+if has gputest && ! has test; then
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' >"$OUT/gpu-tests.log" 2>&1)
+  note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
+  grep -E '^\[  FAILED|Failure' -A3 "$OUT/gpu-tests.log" | head -30
+fi
+
 if has compare; then
   for s in dam_break_19k default; do
     $BIN compare scenes/$s.json --backend cuda --steps 20 >"$OUT/compare-$s.log" 2>&1
@@ -99,6 +106,19 @@ if has bench; then
   OMP_NUM_THREADS=$(nproc) $BIN bench scenes/dam_break_73k.json --backend cpu --steps 40 --warmup 5 \
     --csv "$OUT/bench-cpu16-73k.csv" >"$OUT/bench-cpu16-73k.log" 2>&1 &&
     note "$(bench_line cpu$(nproc)-73k "$OUT/bench-cpu16-73k.csv")"
+fi
+
+if has lanes; then
+  # Threads a particle for the neighbour-walking kernels (DFPBF_CUDA_LANES), at two sizes.
+  for l in 1 2 4 8 16; do
+    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
+      --csv "$OUT/lanes$l-73k.csv" >"$OUT/lanes$l-73k.log" 2>&1 && note "$(bench_line lanes$l-73k "$OUT/lanes$l-73k.csv")"
+  done
+  for l in 1 4 8; do
+    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
+      --set particle_radius=0.010638 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
+      note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
+  done
 fi
 
 radii=()
