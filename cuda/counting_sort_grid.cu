@@ -77,9 +77,11 @@ void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positio
     scatter_kernel<<<blocks_for(n), kThreads, 0, stream>>>(keys_.data(), rank_.data(), cell_start_.data(), n, cells_,
                                                            permutation_.data());
     DFPBF_CUDA_LAUNCHED("scatter_kernel");
-    order_cells_kernel<<<blocks_for(cells_), kThreads, 0, stream>>>(cell_start_.data(), cells_,
-                                                                    permutation_.data());
-    DFPBF_CUDA_LAUNCHED("order_cells_kernel");
+    if (deterministic_) {
+      order_cells_kernel<<<blocks_for(cells_), kThreads, 0, stream>>>(cell_start_.data(), cells_,
+                                                                      permutation_.data());
+      DFPBF_CUDA_LAUNCHED("order_cells_kernel");
+    }
   }
 }
 

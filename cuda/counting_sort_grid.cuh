@@ -19,6 +19,10 @@ class CountingSortGridGpu {
   void sort(const GridGeometry& geometry, const Vec3* positions, uint32_t n, uint32_t* outside_index,
             cudaStream_t stream);
 
+  // Off: skip the per-cell ordering (faster, but runs no longer repeat bit for bit); for
+  // measuring what determinism costs.
+  void set_deterministic(bool on) { deterministic_ = on; }
+
   const uint32_t* permutation() const { return permutation_.data(); }  // sorted slot -> old index
   const uint32_t* cell_start() const { return cell_start_.data(); }    // cell_count() + 1 entries
   std::size_t bytes() const;
@@ -27,6 +31,7 @@ class CountingSortGridGpu {
   DeviceBuffer<uint32_t> keys_, rank_, permutation_, counts_, cell_start_;
   DeviceBuffer<unsigned char> scan_temp_;
   uint32_t cells_ = 0;
+  bool deterministic_ = true;
 };
 
 }  // namespace dfpbf

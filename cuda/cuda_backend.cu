@@ -248,11 +248,11 @@ __global__ void bare_pass_kernel(GridView fluid, SphKernel kernel, uint32_t n, f
 
 std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, double neighbours,
                                       double boundary_neighbours) {
-  const double per_fluid = 5 * sizeof(Vec3)            // x, x*, v, delta, gather scratch
+  const double per_fluid = 4 * sizeof(Vec3)            // x, x*, v, delta (also the gather's target)
                            + 2 * sizeof(uint32_t)      // id and its scratch
                            + 4 * sizeof(float)         // alpha, lambda, density, divergence
                            + 3 * sizeof(uint32_t)      // keys, rank, permutation
-                           + 4 * sizeof(uint32_t)      // neighbour counts and offsets
+                           + 2 * sizeof(uint32_t)      // neighbour offsets (counts scanned in place)
                            + 1.3 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
   const double per_boundary = sizeof(Vec3) + sizeof(float);
   const double per_cell = 4 * sizeof(uint32_t);
@@ -309,14 +309,17 @@ class CudaBackend final : public Backend {
     std::vector<uint32_t> id(n_);
     for (uint32_t i = 0; i < n_; ++i) id[i] = i;
     upload(id_, id);
-    for (auto* b : {&delta_, &scratch_}) b->resize(n_);
+    delta_.resize(n_);
     for (auto* b : {&alpha_, &lambda_, &density_, &divergence_}) b->resize(n_);
     scratch_id_.resize(n_);
-    fluid_count_.resize(n_ + 1);
-    boundary_count_n_.resize(n_ + 1);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
     lanes_ = choose_lanes();
+    // DFPBF_CUDA_DETERMINISTIC=0 skips the per-cell ordering of the sort, to measure its cost.
+    if (const char* d = std::getenv("DFPBF_CUDA_DETERMINISTIC"); d && std::string(d) == "0") {
+      deterministic_ = false;
+      grid_.set_deterministic(false);
+    }
     partial_.resize(blocks_for(n_ * static_cast<uint32_t>(lanes_)) + 1);
     total_.resize(1);
     control_.resize(1);
@@ -336,7 +339,8 @@ class CudaBackend final : public Backend {
   }
 
   std::string name() const override {
-    return "cuda (" + device_name_ + ", " + std::to_string(lanes_) + " threads a particle)";
+    return "cuda (" + device_name_ + ", " + std::to_string(lanes_) + " threads a particle" +
+           (deterministic_ ? "" : ", not deterministic") + ")";
   }
   uint32_t fluid_count() const override { return n_; }
   uint32_t boundary_count() const override { return boundary_count_; }
@@ -364,11 +368,12 @@ class CudaBackend final : public Backend {
     }
     const GridView fluid{geometry_, xp_.data(), grid_.cell_start()};
     const GridView boundary{geometry_, bx_.data(), boundary_cell_start_.data()};
+    // Counts go straight into the offset arrays and are scanned in place (CUB allows it).
     count_neighbours_kernel<<<blocks_for(n_ + 1), kThreads, 0, stream_>>>(fluid, boundary, n_, config_.kernel.h2,
-                                                                          fluid_count_.data(), boundary_count_n_.data());
+                                                                          fluid_offsets_.data(), boundary_offsets_.data());
     DFPBF_CUDA_LAUNCHED("count_neighbours_kernel");
-    scan(fluid_count_, fluid_offsets_);
-    scan(boundary_count_n_, boundary_offsets_);
+    scan_in_place(fluid_offsets_);
+    scan_in_place(boundary_offsets_);
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->fluid_total, fluid_offsets_.data() + n_, sizeof(uint32_t),
                                      cudaMemcpyDeviceToHost, stream_));
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->boundary_total, boundary_offsets_.data() + n_, sizeof(uint32_t),
@@ -578,9 +583,9 @@ class CudaBackend final : public Backend {
   std::size_t device_bytes() const override {
     std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
                         control_.bytes();
-    for (const auto* b : {&x_, &xp_, &v_, &delta_, &scratch_, &bx_}) total += b->bytes();
-    for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_count_, &boundary_count_n_, &fluid_offsets_,
-                          &boundary_offsets_, &fluid_indices_, &boundary_indices_})
+    for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_}) total += b->bytes();
+    for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_offsets_, &boundary_offsets_,
+                          &fluid_indices_, &boundary_indices_})
       total += b->bytes();
     for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &bvol_}) total += b->bytes();
     return total;
@@ -610,17 +615,18 @@ class CudaBackend final : public Backend {
 
   void reorder(DeviceBuffer<Vec3>& a) {
     if (n_ == 0) return;
-    gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(grid_.permutation(), a.data(), scratch_.data(), n_);
+    // delta_ is free until the density solver writes it, so it serves as the gather's target.
+    gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(grid_.permutation(), a.data(), delta_.data(), n_);
     DFPBF_CUDA_LAUNCHED("gather_kernel<Vec3>");
-    a.swap(scratch_);
+    a.swap(delta_);
   }
 
-  void scan(DeviceBuffer<uint32_t>& counts, DeviceBuffer<uint32_t>& offsets) {
+  void scan_in_place(DeviceBuffer<uint32_t>& a) {
     std::size_t temp = 0;
-    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, counts.data(), offsets.data(), static_cast<int>(n_ + 1), stream_));
+    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, a.data(), a.data(), static_cast<int>(n_ + 1), stream_));
     if (temp > scan_temp_.size()) scan_temp_.grow(temp);
-    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, counts.data(), offsets.data(),
-                                                   static_cast<int>(n_ + 1), stream_));
+    DFPBF_CUDA_CHECK(
+        cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, a.data(), a.data(), static_cast<int>(n_ + 1), stream_));
   }
 
   // Threads a particle for the neighbour-walking kernels: DFPBF_CUDA_LANES (1, 2, 4, 8 or 16)
@@ -719,15 +725,15 @@ class CudaBackend final : public Backend {
   std::array<bool, kPhaseCount> recorded_{};
   HostScalars* host_scalars_ = nullptr;
   CountingSortGridGpu grid_;
-  DeviceBuffer<Vec3> x_, xp_, v_, delta_, scratch_, bx_;
+  DeviceBuffer<Vec3> x_, xp_, v_, delta_, bx_;
   DeviceBuffer<uint32_t> id_, scratch_id_, boundary_cell_start_;
   DeviceBuffer<float> alpha_, lambda_, density_, divergence_, bvol_;
-  DeviceBuffer<uint32_t> fluid_count_, boundary_count_n_, fluid_offsets_, boundary_offsets_, fluid_indices_,
-      boundary_indices_;
+  DeviceBuffer<uint32_t> fluid_offsets_, boundary_offsets_, fluid_indices_, boundary_indices_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
   DeviceBuffer<SolveControl> control_;
   int lanes_ = 4;
+  bool deterministic_ = true;
   int density_hint_ = 1, velocity_hint_ = 1;
   DeviceBuffer<uint32_t> fault_;
 };

@@ -114,6 +114,12 @@ if has lanes; then
     DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
       --csv "$OUT/lanes$l-73k.csv" >"$OUT/lanes$l-73k.log" 2>&1 && note "$(bench_line lanes$l-73k "$OUT/lanes$l-73k.csv")"
   done
+  # What the per-cell ordering of the sort (bit-identical runs) costs: the same runs without it.
+  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
+    --csv "$OUT/nondet-73k.csv" >"$OUT/nondet-73k.log" 2>&1 && note "$(bench_line nondet-73k "$OUT/nondet-73k.csv")"
+  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
+    --set particle_radius=0.010638 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
+    note "$(bench_line nondet-1m "$OUT/nondet-1m.csv")"
   for l in 1 4 8; do
     DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
       --set particle_radius=0.010638 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
