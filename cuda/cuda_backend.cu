@@ -148,8 +148,8 @@ __global__ void alpha_kernel(Neighbourhood nb, uint32_t n, float eps, float* alp
 // Algorithm A1 lines 4-7, with the block's share of the error (sum of max(C, 0), max rho).
 template <int L>
 __global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequality, bool recompute_alpha, float eps,
-                                      float* alpha, float* lambda, float* density, SumMaxD* partial,
-                                      const SolveControl* control, int k) {
+                                      float* alpha, float* lambda, float* density, float* carried,
+                                      float* multiplier_sum, SumMaxD* partial, const SolveControl* control, int k) {
   if (k > control->last) return;  // the same for the whole grid
   const ParticleLanes<L> p = particle_lanes<L>(n);
   const float rho = density_ratio(p.particle, nb, p.lanes);
@@ -160,7 +160,11 @@ __global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequal
     if (recompute_alpha) alpha[i] = a;
     const float c = rho - 1.0f;
     density[i] = rho;
-    lambda[i] = constraint_lambda(c, alpha[i], inequality);
+    float carry = carried[i];
+    const float l = warm_lambda(c, alpha[i], inequality, carry);
+    carried[i] = carry;
+    lambda[i] = l;
+    multiplier_sum[i] += l;
     err = c > 0.0f ? c : 0.0f;
     rmax = rho;
   }
@@ -175,6 +179,16 @@ __global__ void correction_kernel(Neighbourhood nb, uint32_t n, const float* lam
   const ParticleLanes<L> p = particle_lanes<L>(n);
   const Vec3 d = constraint_correction(p.particle, nb, lambda, scorr, p.lanes);
   if (p.writes) delta[p.particle] = d;
+}
+
+// The warm start's carried share (docs/physics.md): carried = theta * sum, and the new sum
+// starts from it.
+__global__ void carry_multipliers_kernel(float* carried, float* multiplier_sum, uint32_t n, float theta) {
+  const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const float c = theta * multiplier_sum[i];
+  carried[i] = c;
+  multiplier_sum[i] = c;
 }
 
 // Line 11: x* += (1 + omega) dx (eq. 13), with the container's collision response.
@@ -250,7 +264,7 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
                                       double boundary_neighbours) {
   const double per_fluid = 4 * sizeof(Vec3)            // x, x*, v, delta (also the gather's target)
                            + 2 * sizeof(uint32_t)      // id and its scratch
-                           + 4 * sizeof(float)         // alpha, lambda, density, divergence
+                           + 6 * sizeof(float)         // alpha, lambda, density, divergence, warm start's two
                            + 3 * sizeof(uint32_t)      // keys, rank, permutation
                            + 2 * sizeof(uint32_t)      // neighbour offsets (counts scanned in place)
                            + 1.3 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
@@ -310,7 +324,9 @@ class CudaBackend final : public Backend {
     for (uint32_t i = 0; i < n_; ++i) id[i] = i;
     upload(id_, id);
     delta_.resize(n_);
-    for (auto* b : {&alpha_, &lambda_, &density_, &divergence_}) b->resize(n_);
+    for (auto* b : {&alpha_, &lambda_, &density_, &divergence_, &carried_, &multiplier_sum_}) b->resize(n_);
+    std::vector<float> zeros(n_, 0.0f);
+    upload(multiplier_sum_, zeros);
     scratch_id_.resize(n_);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
@@ -365,6 +381,11 @@ class CudaBackend final : public Backend {
       gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, id_.data(), scratch_id_.data(), n_);
       DFPBF_CUDA_LAUNCHED("gather_kernel<id>");
       id_.swap(scratch_id_);
+      // The warm start's sums follow their particles; divergence_ is free until the divergence
+      // solver writes it, so it serves as the gather's target.
+      gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, multiplier_sum_.data(), divergence_.data(), n_);
+      DFPBF_CUDA_LAUNCHED("gather_kernel<float>");
+      multiplier_sum_.swap(divergence_);
     }
     const GridView fluid{geometry_, xp_.data(), grid_.cell_start()};
     const GridView boundary{geometry_, bx_.data(), boundary_cell_start_.data()};
@@ -400,6 +421,28 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_LAUNCHED("alpha_kernel");
   }
 
+  void start_density_solve(float omega) override {
+    if (n_ == 0) return;
+    carry_multipliers_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(carried_.data(), multiplier_sum_.data(), n_,
+                                                                       config_.warm_start);
+    DFPBF_CUDA_LAUNCHED("carry_multipliers_kernel");
+    if (config_.warm_start <= 0.0f) return;
+    // The carried multipliers' correction, as one more Jacobi iteration would apply it.
+    const Neighbourhood nb = neighbourhood();
+    const TensileCorrection none{0.0f, 1.0f, 0.0f};
+    start_solve_kernel<<<1, 1, 0, stream_>>>(control_.data());
+    DFPBF_CUDA_LAUNCHED("start_solve_kernel");
+    with_lanes([&](auto lanes) {
+      constexpr int L = decltype(lanes)::value;
+      correction_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, carried_.data(), none, delta_.data(),
+                                                                    control_.data(), 0);
+    });
+    DFPBF_CUDA_LAUNCHED("correction_kernel");
+    apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
+                                                                    config_.clamp, control_.data(), 0);
+    DFPBF_CUDA_LAUNCHED("apply_position_kernel");
+  }
+
   DensityIterationResult density_iteration(float omega) override {
     const SolveResult r = density_solve(omega, one_iteration());
     return DensityIterationResult{r.error, r.max_density};
@@ -419,7 +462,7 @@ class CudaBackend final : public Backend {
         constexpr int L = decltype(lanes)::value;
         density_lambda_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(
             nb, n_, config_.inequality, config_.recompute_alpha, config_.epsilon, alpha_.data(), lambda_.data(),
-            density_.data(), partial_.data(), c, k);
+            density_.data(), carried_.data(), multiplier_sum_.data(), partial_.data(), c, k);
       });
       DFPBF_CUDA_LAUNCHED("density_lambda_kernel");
       decide(rule, 1.0, k);
@@ -587,7 +630,8 @@ class CudaBackend final : public Backend {
     for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_offsets_, &boundary_offsets_,
                           &fluid_indices_, &boundary_indices_})
       total += b->bytes();
-    for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &bvol_}) total += b->bytes();
+    for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &carried_, &multiplier_sum_, &bvol_})
+      total += b->bytes();
     return total;
   }
 
@@ -728,6 +772,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<Vec3> x_, xp_, v_, delta_, bx_;
   DeviceBuffer<uint32_t> id_, scratch_id_, boundary_cell_start_;
   DeviceBuffer<float> alpha_, lambda_, density_, divergence_, bvol_;
+  DeviceBuffer<float> carried_, multiplier_sum_;  // the warm start's (cpu_backend.h)
   DeviceBuffer<uint32_t> fluid_offsets_, boundary_offsets_, fluid_indices_, boundary_indices_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;

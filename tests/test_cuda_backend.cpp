@@ -253,6 +253,29 @@ TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {
   }
 }
 
+// The warm start on the GPU: the same steps as the CPU backend. Fixed iteration counts keep the
+// two on the same iterations (a stop decision that falls the other way at float rounding
+// would otherwise change what is carried into the next step).
+TEST(Cuda, WarmStartedStepsMatchTheCpuBackend) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  scene.solver.viscosity = 1e-3;
+  scene.solver.warm_start = 0.5;
+  scene.solver.min_density_iterations = scene.solver.max_density_iterations = 6;
+  scene.solver.min_velocity_iterations = scene.solver.max_velocity_iterations = 2;
+  const InitialState st = sample_scene(scene);
+  Simulation gpu(scene, make_gpu(scene, st));
+  Simulation cpu(scene, test::make_cpu_backend(scene, st));
+  for (int step = 0; step < 20; ++step) {
+    gpu.step();
+    cpu.step();
+    const State g = by_id(state_of(gpu.backend())), c = by_id(state_of(cpu.backend()));
+    double worst = 0.0;
+    for (std::size_t i = 0; i < g.x.size(); ++i) worst = std::max(worst, static_cast<double>(length(g.x[i] - c.x[i])));
+    ASSERT_LE(worst, 0.05 * scene.particle_radius) << "step " << step + 1;
+  }
+}
+
 TEST(Cuda, RunsRepeatBitForBit) {
   REQUIRE_GPU();
   Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);

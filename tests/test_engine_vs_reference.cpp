@@ -4,10 +4,14 @@
 #include "engine_test_support.h"
 #include "reference/reference_solver.h"
 
+#include <glm/geometric.hpp>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 using namespace dfpbf;
 
@@ -179,3 +183,63 @@ TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
 }
 
 }  // namespace
+
+// The warm start (docs/physics.md, step 4.0): a second "step" starts from the multipliers the
+// first one summed. Its correction, and the iterations after it with their give-back of
+// carried pushes, must match the reference.
+TEST(EngineWarmStart, MatchesReference) {
+  const double r = 0.025;
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, Method::rdfpbf);
+  scene.solver.omega = 0.1;
+  scene.solver.warm_start = 1.0;
+  const float omega = 0.1f;
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const InitialState st = test::random_compressed_state(scene, seed);
+  const std::size_t n = st.fluid_positions.size();
+  auto eng = test::make_cpu_backend(scene, st);
+  reference::ReferenceSolver ref(scene, st);
+  ref.set_dt(0.005);
+  eng->predicted_positions() = eng->positions();
+  ref.predicted_positions() = test::to_dvec3s(eng->positions());
+
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> shift(-0.1f * static_cast<float>(r), 0.1f * static_cast<float>(r));
+  for (int step = 0; step < 2; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    ASSERT_FALSE(eng->build_neighbourhoods().found);
+    ref.find_neighbours();
+    eng->compute_alpha();
+    ref.compute_alpha();
+    const auto& ids = eng->ids();
+    const std::vector<glm::dvec3> before = ref.predicted_positions();
+    eng->start_density_solve(omega);
+    ref.start_density_solve();
+    const auto xe = by_id(eng->predicted_positions(), ids, to_dvec);
+    if (step == 0) {
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(xe[i], before[i]) << "nothing is carried into the first step";
+    } else {
+      const auto de = difference(xe, before), dr = difference(ref.predicted_positions(), before);
+      double largest = 0.0;
+      for (const auto& d : dr) largest = std::max(largest, glm::length(d));
+      EXPECT_GT(largest, 1e-3 * r) << "the carried multipliers should move particles";
+      EXPECT_LT(relative_error(de, dr), 2e-3) << "warm-start correction";
+    }
+    ref.predicted_positions() = xe;
+    int released = 0;
+    for (int it = 0; it < 4; ++it) {
+      eng->density_iteration(omega);
+      ref.density_iteration();
+      const auto le = by_id(eng->lambdas(), ids, to_double);
+      EXPECT_LT(relative_error(le, ref.lambdas()), 2e-4) << "lambda, iteration " << it;
+      for (std::size_t i = 0; i < n; ++i) released += ref.lambdas()[i] > 0.0;  // only a give-back is positive
+      ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
+    }
+    if (step == 1) EXPECT_GT(released, 0) << "some carried pushes should be given back";
+    // The next step's start: every particle moved a little, as a new prediction would.
+    for (Vec3& p : eng->predicted_positions()) p = p + Vec3{shift(rng), shift(rng), shift(rng)};
+    std::vector<glm::dvec3> moved(n);
+    for (std::size_t k = 0; k < n; ++k) moved[eng->ids()[k]] = to_dvec(eng->predicted_positions()[k]);
+    ref.predicted_positions() = moved;
+  }
+}

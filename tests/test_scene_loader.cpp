@@ -304,6 +304,13 @@ TEST(SceneLoader, RangesOfSolverValues) {
   j["solver"]["min_density_iterations"] = 0;
   expect_json_error(j, {"key 'solver.min_density_iterations'", "expected an integer >= 1", "got 0"});
   j = base();
+  j["solver"]["warm_start"] = 1.5;
+  expect_json_error(j, {"key 'solver.warm_start'", "expected a number in [0, 1]", "got 1.5"});
+  j = base();
+  j["solver"]["warm_start"] = 0.5;
+  EXPECT_EQ(parse(j).solver.warm_start, 0.5);
+  EXPECT_EQ(parse(base()).solver.warm_start, 0.0) << "absent: the paper's solver";
+  j = base();
   j["solver"]["viscosity"] = -1;
   expect_json_error(j, {"key 'solver.viscosity'", "expected a number >= 0", "got -1"});
   j = base();

@@ -51,7 +51,24 @@ std::vector<Vec3> positions_by_id(Backend& b) {
   return out;
 }
 
-TEST(EngineSimulation, RestingColumnStaysAtRest) {
+// Runs the resting column of RestingColumnStaysAtRest with the given warm start and returns the
+// mean density iterations of its 200 checked steps.
+double expect_column_stays_at_rest(double warm_start);
+
+TEST(EngineSimulation, RestingColumnStaysAtRest) { expect_column_stays_at_rest(0.0); }
+
+// The warm start carries the last step's multipliers: a column at rest, whose pressure hardly
+// changes from step to step, then needs far fewer iterations, and must stay at rest as well.
+TEST(EngineSimulation, WarmStartedRestingColumnStaysAtRestWithFewerIterations) {
+  const double cold = expect_column_stays_at_rest(0.0);
+  const double warm = expect_column_stays_at_rest(0.5);
+  RecordProperty("cold_iterations", std::to_string(cold));
+  RecordProperty("warm_iterations", std::to_string(warm));
+  EXPECT_LT(warm, 0.75 * cold) << "cold " << cold << ", warm " << warm;
+}
+
+double expect_column_stays_at_rest(double warm_start) {
+  SCOPED_TRACE("warm start " + std::to_string(warm_start));
   // A column filling its box's floor. The cubic start lattice is not an equilibrium of a fluid
   // held by density constraints alone (the free surface compacts, and layers next to walls and
   // edges rearrange), so the column first settles with strong viscosity; it is then restarted at
@@ -74,10 +91,13 @@ TEST(EngineSimulation, RestingColumnStaysAtRest) {
   };
 
   s.solver.viscosity = 1e-3;
+  s.solver.warm_start = warm_start;
   Simulation sim(s, test::make_cpu_backend(s, settled));
   double worst_mean_speed = 0.0;
+  double iterations = 0.0;
   for (int step = 0; step < 200; ++step) {
     const StepReport r = sim.step();
+    iterations += r.density_iterations;
     EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
     EXPECT_LT(r.velocity_max, 0.3) << "step " << r.step;
     std::vector<Vec3> x, v;
@@ -96,10 +116,14 @@ TEST(EngineSimulation, RestingColumnStaysAtRest) {
     worst = std::max(worst, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
   }
   EXPECT_LT(worst, 3.0 * s.particle_radius) << "particles of a resting column should not wander";
+  return iterations / 200.0;
 }
 
-TEST(EngineSimulation, DamBreakStaysInsideTheClosedBoxAndMeetsEta) {
-  const Scene s = small_dam_break(Method::rdfpbf);
+class DamBreak : public ::testing::TestWithParam<double> {};  // the warm start
+
+TEST_P(DamBreak, StaysInsideTheClosedBoxAndMeetsEta) {
+  Scene s = small_dam_break(Method::rdfpbf);
+  s.solver.warm_start = GetParam();
   Simulation sim = test::make_simulation(s);
   double vmax = 0.0;
   for (int step = 0; step < 300; ++step) {
@@ -120,6 +144,8 @@ TEST(EngineSimulation, DamBreakStaysInsideTheClosedBoxAndMeetsEta) {
   }
   EXPECT_GT(vmax, 1.0) << "the dam should have broken";
 }
+INSTANTIATE_TEST_SUITE_P(EngineSimulation, DamBreak, ::testing::Values(0.0, 0.5),
+                         [](const auto& info) { return info.param == 0.0 ? std::string("cold") : std::string("warm_started"); });
 
 TEST(EngineSimulation, DivergenceSolverLowersTheDivergenceError) {
   const Scene s = small_dam_break(Method::dfpbf);

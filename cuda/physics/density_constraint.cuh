@@ -53,6 +53,21 @@ DFPBF_HD inline float constraint_lambda(float c, float alpha, bool inequality) {
   return c * alpha;
 }
 
+// Warm start (docs/physics.md, not in the paper): a step may begin from the share theta of the
+// last step's summed multipliers ("carried", <= 0: it pushes particles apart). The paper's
+// inequality constraint never pulls, so a carried push that is no longer wanted (the particle
+// is now expanded, C_i < 0) would stay; this gives back up to what the constraint asks for,
+// C_i alpha_i > 0, and never more than is carried. Returns the lambda to apply and lowers the
+// carried share by what was given back. With nothing carried it is constraint_lambda() exactly.
+DFPBF_HD inline float warm_lambda(float c, float alpha, bool inequality, float& carried) {
+  const float lambda = constraint_lambda(c, alpha, inequality);
+  if (!inequality || c >= 0.0f || carried >= 0.0f) return lambda;
+  const float want = c * alpha;  // > 0 since alpha < 0
+  const float given = want < -carried ? want : -carried;
+  carried += given;
+  return lambda + given;
+}
+
 // Macklin & Mueller's artificial pressure s_corr = -k (W_ij / W(dq h))^n; k = 0 switches it off.
 struct TensileCorrection {
   float k;

@@ -30,6 +30,7 @@ struct EngineConfig {
   bool inequality;          // DFPBF's inequality constraint (else PBF's equality)
   bool recompute_alpha;     // PBF recomputes the gradient denominator every iteration
   float scorr_k, scorr_n, scorr_dq;
+  float warm_start;         // theta: share of the last step's density multipliers carried over
 };
 
 struct DensityIterationResult {
@@ -72,6 +73,10 @@ class Backend {
   virtual ParticleFault build_neighbourhoods() = 0;
   // Step 3.
   virtual void compute_alpha() = 0;
+  // Before step 4: carry theta times the last step's summed density multipliers into this step
+  // and, when theta > 0, apply their correction once (docs/physics.md, warm start). With
+  // theta = 0 it only clears the sums, and the solver is the paper's.
+  virtual void start_density_solve(float omega) = 0;
   // Step 4, one iteration (4.1-4.6).
   virtual DensityIterationResult density_iteration(float omega) = 0;
   // Step 5.

@@ -59,6 +59,8 @@ CpuBackend::CpuBackend(const EngineConfig& config, const std::vector<Vec3>& flui
   lambda_.assign(n, 0.0f);
   density_.assign(n, 1.0f);
   divergence_.assign(n, 0.0f);
+  carried_.assign(n, 0.0f);
+  multiplier_sum_.assign(n, 0.0f);
 
   // Boundary particles never move: sort them into cell order and weigh them once.
   CountingSortGridCpu boundary_grid;
@@ -113,6 +115,7 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   gather(perm, xp_, scratch_vec_); xp_.swap(scratch_vec_);
   gather(perm, v_, scratch_vec_); v_.swap(scratch_vec_);
   gather(perm, id_, scratch_id_); id_.swap(scratch_id_);
+  gather(perm, multiplier_sum_, scratch_float_); multiplier_sum_.swap(scratch_float_);
 
   const long n = static_cast<long>(xp_.size());
   const float h2 = config_.kernel.h2;
@@ -142,6 +145,31 @@ void CpuBackend::apply_delta(std::vector<Vec3>& target, float scale) {
   for (long i = 0; i < n; ++i) target[static_cast<std::size_t>(i)] += scale * delta_[static_cast<std::size_t>(i)];
 }
 
+void CpuBackend::start_density_solve(float omega) {
+  const long n = static_cast<long>(xp_.size());
+  const float theta = config_.warm_start;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    carried_[k] = theta * multiplier_sum_[k];
+    multiplier_sum_[k] = carried_[k];
+  }
+  if (theta <= 0.0f) return;
+  // The carried multipliers' correction, as one more Jacobi iteration would apply it (eq. 12, 13).
+  const Neighbourhood nb = neighbourhood();
+  const TensileCorrection none{0.0f, 1.0f, 0.0f};
+  const float* carried = carried_.data();
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) delta_[static_cast<std::size_t>(i)] = constraint_correction(static_cast<uint32_t>(i), nb, carried, none);
+  const float scale = 1.0f + omega;
+  const ContainerClamp clamp = config_.clamp;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    xp_[k] = clamp_to_container(xp_[k] + scale * delta_[k], clamp);
+  }
+}
+
 DensityIterationResult CpuBackend::density_iteration(float omega) {
   const Neighbourhood nb = neighbourhood();
   const std::size_t n = xp_.size();
@@ -155,7 +183,8 @@ DensityIterationResult CpuBackend::density_iteration(float omega) {
     if (recompute_alpha) alpha_[i] = alpha_factor(u, nb, eps);
     const float c = rho - 1.0f;
     density_[i] = rho;
-    lambda_[i] = constraint_lambda(c, alpha_[i], inequality);
+    lambda_[i] = warm_lambda(c, alpha_[i], inequality, carried_[i]);
+    multiplier_sum_[i] += lambda_[i];
     return SumMax{c > 0.0f ? c : 0.0, rho};
   });
   // Lines 8-11: all corrections from the same positions (Jacobi), then the relaxed update.

@@ -23,6 +23,7 @@ class CpuBackend final : public Backend {
   void predict(float dt) override;
   ParticleFault build_neighbourhoods() override;
   void compute_alpha() override;
+  void start_density_solve(float omega) override;
   DensityIterationResult density_iteration(float omega) override;
   void update_velocities(float dt) override;
   void apply_viscosity(float dt, float nu) override;
@@ -74,6 +75,10 @@ class CpuBackend final : public Backend {
   std::vector<Vec3> x_, xp_, v_, delta_;
   std::vector<uint32_t> id_;
   std::vector<float> alpha_, lambda_, density_, divergence_;
+  // Warm start: the carried share of the last step's multipliers still unspent, and the sum of
+  // this step's applied multipliers (carried share included), both in grid order.
+  std::vector<float> carried_, multiplier_sum_;
+  std::vector<float> scratch_float_;
   std::vector<Vec3> scratch_vec_;
   std::vector<uint32_t> scratch_id_;
   // Boundary particles, sorted into grid order once.

@@ -40,6 +40,7 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.scorr_k = static_cast<float>(scene.solver.scorr_k);
   c.scorr_n = static_cast<float>(scene.solver.scorr_n);
   c.scorr_dq = static_cast<float>(scene.solver.scorr_dq);
+  c.warm_start = static_cast<float>(scene.solver.warm_start);
   return c;
 }
 
@@ -105,6 +106,7 @@ StepReport Simulation::step() {
   // Line 6: the constant-density solver, Algorithm A1. The correction of the iteration whose
   // measurement meets eta is still applied, as in the algorithm.
   b.phase_begin(Phase::density);
+  b.start_density_solve(omega);
   const SolveResult d =
       b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations});
   b.phase_end(Phase::density);

@@ -179,6 +179,8 @@ ReferenceSolver::ReferenceSolver(const Scene& scene, const InitialState& initial
   rho_.assign(n, 0.0);
   alpha_.assign(n, 0.0);
   lambda_.assign(n, 0.0);
+  carried_.assign(n, 0.0);
+  multiplier_sum_.assign(n, 0.0);
   cv_.assign(n, 0.0);
   nf_.assign(n, {});
   nb_.assign(n, {});
@@ -320,6 +322,17 @@ void ReferenceSolver::compute_alpha() {
   }
 }
 
+// Step 4.0, the warm start (not in the paper; docs/physics.md): this step carries
+// theta times the last step's summed multipliers and applies their correction once.
+void ReferenceSolver::start_density_solve() {
+  const double theta = scene_.solver.warm_start;
+  for (std::size_t i = 0; i < carried_.size(); ++i) {
+    carried_[i] = theta * multiplier_sum_[i];
+    multiplier_sum_[i] = carried_[i];
+  }
+  if (theta > 0.0) apply_position_correction(carried_, false);
+}
+
 // Step 4.1-4.6: one iteration of the constant-density solver (Algorithm A1 lines 4-12).
 double ReferenceSolver::density_iteration() {
   const std::size_t n = xp_.size();
@@ -348,15 +361,28 @@ double ReferenceSolver::density_iteration() {
   double err_sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (equality || c[i] > 0.0) lambda_[i] = c[i] * alpha_[i];
+    // Warm start (4.0): an expanded particle gives back what it still carries of the last
+    // step's push, up to C_i alpha_i (> 0), which the inequality constraint alone never would.
+    if (!equality && c[i] < 0.0 && carried_[i] < 0.0) {
+      const double given = std::min(c[i] * alpha_[i], -carried_[i]);
+      carried_[i] += given;
+      lambda_[i] += given;
+    }
+    multiplier_sum_[i] += lambda_[i];
     err_sum += std::max(c[i], 0.0);
   }
   const double err = n > 0 ? err_sum / static_cast<double>(n) : 0.0;
 
+  apply_position_correction(lambda_, equality && scene_.solver.scorr_k > 0.0);
+  return err;
+}
+
+void ReferenceSolver::apply_position_correction(const std::vector<double>& lambda, bool use_scorr) {
+  const std::size_t n = xp_.size();
   // 4.5: dx_i = sum_j V (lambda_i + lambda_j + s_ij) grad W_ij + sum_b V_b lambda_i grad W_ib
   // (eq. 12), with Macklin's s_corr = -k (W_ij / W(dq h))^n for PBF/RPBF when k > 0. All from
   // the same positions (Jacobi) ...
   const double scorr_k = scene_.solver.scorr_k;
-  const bool use_scorr = equality && scorr_k > 0.0;
   const double w_dq = kernel(glm::dvec3(scene_.solver.scorr_dq * h_, 0.0, 0.0));
   if (use_scorr && !(w_dq > 0.0)) {
     throw std::runtime_error("reference solver: solver.scorr_dq puts W(dq h) at zero; s_corr "
@@ -369,9 +395,9 @@ double ReferenceSolver::density_iteration() {
       const glm::dvec3 xij = xp_[i] - xp_[j];
       double s = 0.0;
       if (use_scorr) s = -scorr_k * std::pow(kernel(xij) / w_dq, scene_.solver.scorr_n);
-      d += volume_ * (lambda_[i] + lambda_[j] + s) * kernel_gradient(xij);
+      d += volume_ * (lambda[i] + lambda[j] + s) * kernel_gradient(xij);
     }
-    for (int b : nb_[i]) d += vb_[b] * lambda_[i] * kernel_gradient(xp_[i] - xb_[b]);
+    for (int b : nb_[i]) d += vb_[b] * lambda[i] * kernel_gradient(xp_[i] - xb_[b]);
     dx[i] = d;
   }
   // 4.6: ... then all applied with the relaxation of eq. (13): x*_i += (1 + omega) dx_i.
@@ -388,7 +414,6 @@ double ReferenceSolver::density_iteration() {
       }
     }
   }
-  return err;
 }
 
 // Step 5 (Algorithm A4 line 8): v_i = (x*_i - x_i) / dt.
@@ -501,6 +526,7 @@ ReferenceStepReport ReferenceSolver::step() {
   // 4. Density solver. The loop goes on while (err_k > eta or k < min_iter) and
   // k < max_iter; the correction of the iteration whose measurement met eta is still applied
   // (Algorithm A1 measures, corrects, then tests), so at least one iteration always runs.
+  start_density_solve();
   {
     int k = 0;
     double err = 0.0;

@@ -35,6 +35,7 @@ class ReferenceSolver {
   // predicted_positions() / velocities() as they stand.
   void find_neighbours();                 // step 2 at the predicted positions
   void compute_alpha();                   // step 3
+  void start_density_solve();             // step 4.0, the warm start (nothing when theta = 0)
   double density_iteration();             // step 4.1-4.6 once; returns err_k
   void update_velocities();               // step 5
   void apply_viscosity();                 // step 6
@@ -66,11 +67,15 @@ class ReferenceSolver {
  private:
   Scene scene_;
   double calibrate_boundary_volume_scale() const;  // needs h_ and volume_ set
+  // eq. (12) for the given multipliers (s_corr where the scene asks for it), and eq. (13) with
+  // the container clamp: x*_i += (1 + omega) dx_i.
+  void apply_position_correction(const std::vector<double>& lambda, bool use_scorr);
 
   double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
   long step_ = 0;
   std::vector<glm::dvec3> x_, xp_, v_, xb_;
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
+  std::vector<double> carried_, multiplier_sum_;  // the warm start's, by particle
   std::vector<std::vector<int>> nf_, nb_;
 };
 

@@ -55,6 +55,9 @@ struct SolverSettings {
   double scorr_k = 0.0;
   double scorr_n = 4.0;
   double scorr_dq = 0.2;            // Delta q as a fraction of the support radius
+  // Warm start of the density solver (docs/physics.md): the share theta of the last step's
+  // summed density multipliers that this step starts from. 0 is the paper's solver.
+  double warm_start = 0.0;
 };
 
 struct TimeSettings {

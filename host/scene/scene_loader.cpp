@@ -61,6 +61,7 @@ const SchemaNode& schema() {
   static const SchemaNode root = [] {
     std::vector<SchemaNode> solver;
     for (const char* k : kSolverKeys) solver.push_back(leaf(k));
+    solver.push_back(leaf("warm_start"));  // optional: 0, the paper's solver, when absent
     return object("", {
         text_leaf("name"),
         text_leaf("description"),
@@ -682,6 +683,8 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   if (auto v = rd.number(s, p, "scorr_n", positive())) out.scorr_n = *v;
   const Rule unit{"a number in (0, 1)", [](double x) { return x > 0.0 && x < 1.0; }};
   if (auto v = rd.number(s, p, "scorr_dq", unit)) out.scorr_dq = *v;
+  const Rule share{"a number in [0, 1]", [](double x) { return x >= 0.0 && x <= 1.0; }};
+  if (auto v = rd.number(s, p, "warm_start", share, 0.0)) out.warm_start = *v;
 }
 
 void read_time(Reader& rd, const json& t, TimeSettings& out) {
