@@ -70,7 +70,8 @@ target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
   # The CUDA backend is part of the engine library: it uses the engine's host-side grid set-up,
   # and the engine's factory creates it.
-  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu)
+  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
+                                    cuda/render_attributes.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)

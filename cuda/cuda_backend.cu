@@ -15,6 +15,7 @@
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
 #include "cuda/physics/time_integration.cuh"
+#include "cuda/render_attributes.cuh"
 #include "engine/counting_sort_grid_cpu.h"
 
 #include <cub/device/device_scan.cuh>
@@ -461,6 +462,17 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_CHECK(cudaEventDestroy(b));
     std::sort(times.begin(), times.end());
     return times[times.size() / 2];
+  }
+
+  // Render attributes for CUDA-GL sharing (cuda/render_attributes.cu): x and v are the state
+  // after the last step, as download() gives them.
+  bool write_render_attributes(void* device_float4, std::size_t capacity) override {
+    if (capacity < n_)
+      throw std::runtime_error("write_render_attributes: " + std::to_string(capacity) + " slots for " +
+                               std::to_string(n_) + " particles");
+    launch_render_attributes(x_.data(), v_.data(), n_, static_cast<float4*>(device_float4), stream_);
+    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    return true;
   }
 
   std::size_t device_bytes() const override {

@@ -30,4 +30,24 @@ Camera default_camera(const RenderBox& box, float aspect) {
   return c;
 }
 
+Camera camera_looking_at(const Float3& eye, const Float3& target, const Float3& up, float fov_y_deg,
+                         const RenderBox& box) {
+  Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.up = up;
+  c.fov_y_deg = fov_y_deg;
+  float nearest2 = 0.0f, farthest2 = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    const float below = box.min[k] - eye[k], above = eye[k] - box.max[k];
+    const float outside = std::max({below, above, 0.0f});
+    nearest2 += outside * outside;
+    const float far_k = std::max(std::abs(eye[k] - box.min[k]), std::abs(eye[k] - box.max[k]));
+    farthest2 += far_k * far_k;
+  }
+  c.far_plane = std::max(std::sqrt(farthest2) * 1.05f, 1e-2f);
+  c.near_plane = std::max(0.9f * std::sqrt(nearest2), 1e-3f * c.far_plane);
+  return c;
+}
+
 }  // namespace dfpbf::render

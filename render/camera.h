@@ -27,4 +27,10 @@ struct Camera {
 // at which the box's bounding sphere fits the narrower field of view.
 Camera default_camera(const RenderBox& box, float aspect);
 
+// A camera at eye looking at target (a scene's render.camera), with near and far planes that
+// hold the whole box: far just past its farthest corner, near just before its nearest point
+// (a thousandth of far when the eye is inside it).
+Camera camera_looking_at(const Float3& eye, const Float3& target, const Float3& up, float fov_y_deg,
+                         const RenderBox& box);
+
 }  // namespace dfpbf::render

@@ -15,14 +15,15 @@ const std::array<Rgb, kColourStops>& colour_stops() {
   return stops;
 }
 
-float colour_map_position(float speed, float speed_max) {
-  if (!(speed_max > 0.0f) || !(speed > 0.0f)) return 0.0f;
-  return std::sqrt(std::min(speed / speed_max, 1.0f));
+float colour_map_position(float speed, float speed_min, float speed_max) {
+  const float span = speed_max - speed_min;
+  if (!(span > 0.0f) || !(speed > speed_min)) return 0.0f;
+  return std::sqrt(std::min((speed - speed_min) / span, 1.0f));
 }
 
-Rgb speed_colour(float speed, float speed_max) {
+Rgb speed_colour(float speed, float speed_min, float speed_max) {
   const auto& s = colour_stops();
-  const float u = colour_map_position(speed, speed_max) * (kColourStops - 1);
+  const float u = colour_map_position(speed, speed_min, speed_max) * (kColourStops - 1);
   const int i = std::min(static_cast<int>(u), kColourStops - 2);
   const float f = u - static_cast<float>(i);
   Rgb c;

@@ -86,35 +86,64 @@ std::string egl_error_name(EGLint e) {
 struct Candidate {
   EGLDisplay display;
   std::string platform;
+  int cuda_device = -1;  // the CUDA ordinal the EGL device reports (EGL_NV_device_cuda), or -1
 };
 
-// Every display worth trying, best first.
-std::vector<Candidate> candidate_displays() {
+// Every display worth trying, best first: with cuda_device >= 0 the EGL device that is that
+// CUDA device (EGL_NV_device_cuda), then the other hardware devices, then software ones, then
+// Mesa's surfaceless platform and the default display. `why_no_match` says why no device
+// matched the CUDA device, when none did.
+std::vector<Candidate> candidate_displays(int cuda_device, std::string& why_no_match) {
   std::vector<Candidate> out;
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  bool any_reports_cuda = false;
+  std::string reported;  // "EGL device 0 = CUDA 1, ..."
   if (has_extension(client, "EGL_EXT_platform_device") && eglQueryDevicesEXT && eglGetPlatformDisplayEXT) {
     EGLint n = 0;
     if (eglQueryDevicesEXT(0, nullptr, &n) && n > 0) {
       std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(n));
       eglQueryDevicesEXT(n, devices.data(), &n);
-      std::vector<Candidate> software;
+      std::vector<Candidate> matching, hardware, software;
       for (EGLint i = 0; i < n; ++i) {
         const char* dev_ext = eglQueryDeviceStringEXT ? eglQueryDeviceStringEXT(devices[i], EGL_EXTENSIONS) : nullptr;
         const bool is_software = has_extension(dev_ext, "EGL_MESA_device_software");
+        int ordinal = -1;
+        if (has_extension(dev_ext, "EGL_NV_device_cuda") && eglQueryDeviceAttribEXT) {
+          EGLAttrib value = -1;
+          if (eglQueryDeviceAttribEXT(devices[i], EGL_CUDA_DEVICE_NV, &value)) {
+            ordinal = static_cast<int>(value);
+            any_reports_cuda = true;
+            reported += (reported.empty() ? "" : ", ") + std::string("EGL device ") + std::to_string(i) +
+                        " = CUDA device " + std::to_string(ordinal);
+          } else {
+            eglGetError();  // clear it
+          }
+        }
         EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
         if (d == EGL_NO_DISPLAY) continue;
-        Candidate c{d, "EGL device " + std::to_string(i) + (is_software ? " (software)" : "")};
-        (is_software ? software : out).push_back(c);
+        std::string name = "EGL device " + std::to_string(i);
+        if (ordinal >= 0) name += " (CUDA device " + std::to_string(ordinal) + ")";
+        if (is_software) name += " (software)";
+        Candidate c{d, name, ordinal};
+        if (cuda_device >= 0 && ordinal == cuda_device) matching.push_back(c);
+        else (is_software ? software : hardware).push_back(c);
       }
+      if (cuda_device >= 0 && matching.empty())
+        why_no_match = any_reports_cuda ? "no EGL device is CUDA device " + std::to_string(cuda_device) + " (" + reported + ")"
+                                        : "no EGL device reports a CUDA device (EGL_NV_device_cuda missing)";
+      out.insert(out.end(), matching.begin(), matching.end());
+      out.insert(out.end(), hardware.begin(), hardware.end());
       out.insert(out.end(), software.begin(), software.end());
     }
   }
+  if (cuda_device >= 0 && why_no_match.empty() && out.empty())
+    why_no_match = "EGL has no device platform (EGL_EXT_platform_device), so no device can be matched to CUDA";
   if (has_extension(client, "EGL_MESA_platform_surfaceless") && eglGetPlatformDisplayEXT) {
     EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (d != EGL_NO_DISPLAY) out.push_back({d, "Mesa surfaceless platform"});
+    if (d != EGL_NO_DISPLAY) out.push_back({d, "Mesa surfaceless platform", -1});
   }
   EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-  if (d != EGL_NO_DISPLAY) out.push_back({d, "default EGL display"});
+  if (d != EGL_NO_DISPLAY) out.push_back({d, "default EGL display", -1});
   return out;
 }
 
@@ -126,14 +155,15 @@ struct EglContext::State {
   EGLContext context = EGL_NO_CONTEXT;
 };
 
-EglContext::EglContext() : s_(std::make_unique<State>()) {
+EglContext::EglContext(int cuda_device) : s_(std::make_unique<State>()) {
   open_egl_library();
   if (!gladLoadEGL(EGL_NO_DISPLAY, load_egl))
     throw RenderError("no libEGL: the EGL library opened does not provide EGL's entry points");
 
   std::string why;  // what went wrong with each display tried
   std::string old_gl;  // a display that gives only an older OpenGL
-  for (const Candidate& c : candidate_displays()) {
+  std::string why_no_match;
+  for (const Candidate& c : candidate_displays(cuda_device, why_no_match)) {
     EGLint major = 0, minor = 0;
     if (!eglInitialize(c.display, &major, &minor)) {
       why += "\n  " + c.platform + ": eglInitialize failed (" + egl_error_name(eglGetError()) + ")";
@@ -207,6 +237,15 @@ EglContext::EglContext() : s_(std::make_unique<State>()) {
     s_->surface = surface;
     s_->context = ctx;
     platform_ = c.platform + ", EGL " + std::to_string(major) + "." + std::to_string(minor);
+    matched_cuda_ = cuda_device >= 0 && c.cuda_device == cuda_device;
+    if (cuda_device < 0)
+      device_note_ = c.platform + " (the first that gives OpenGL 4.5 core; no CUDA device to match)";
+    else if (matched_cuda_)
+      device_note_ = c.platform + ": the CUDA device " + std::to_string(cuda_device) + " (EGL_NV_device_cuda)";
+    else
+      device_note_ = c.platform + ", not CUDA device " + std::to_string(cuda_device) + ": " +
+                     (why_no_match.empty() ? "the matching EGL device gave no OpenGL 4.5 core context" : why_no_match) +
+                     "; fell back to the first that gives OpenGL 4.5 core (no CUDA-GL sharing)";
     const GLubyte* r = glGetString(GL_RENDERER);
     const GLubyte* v = glGetString(GL_VERSION);
     renderer_ = r ? reinterpret_cast<const char*>(r) : "unknown";

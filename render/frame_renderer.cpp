@@ -4,6 +4,11 @@
 #include "render/png_writer.h"
 #include "render/point_renderer.h"
 
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+#include "render/cuda_gl_buffer.h"
+#endif
+
+#include <cmath>
 #include <cstring>
 
 namespace dfpbf::render {
@@ -11,11 +16,28 @@ namespace dfpbf::render {
 struct FrameRenderer::Impl {
   EglContext context;  // first: the point renderer needs it current, and goes before it
   PointRenderer points;
-  Impl(int w, int h) : context(), points(w, h) {}
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+  std::unique_ptr<CudaGlBuffer> shared;  // the particle buffer registered with CUDA
+#endif
+  bool sharing_failed = false;
+  std::string sharing_note;
+  Impl(int w, int h, int cuda_device) : context(cuda_device), points(w, h) {
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+    sharing_note = "not tried yet (the first frame of a CUDA run tries it)";
+#else
+    sharing_note = "not built (no CUDA in this build): particles are uploaded from the host";
+#endif
+  }
+  ~Impl() {
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+    context.make_current();
+    shared.reset();  // unregistered while the buffer and the context still exist
+#endif
+  }
 };
 
-FrameRenderer::FrameRenderer(int width, int height)
-    : impl_(std::make_unique<Impl>(width, height)), width_(width), height_(height) {}
+FrameRenderer::FrameRenderer(int width, int height, int cuda_device)
+    : impl_(std::make_unique<Impl>(width, height, cuda_device)), width_(width), height_(height) {}
 
 FrameRenderer::~FrameRenderer() = default;
 
@@ -26,13 +48,95 @@ std::string FrameRenderer::description() const {
          ", " + std::to_string(impl_->points.samples()) + "x MSAA)";
 }
 
+std::string FrameRenderer::device_note() const { return impl_->context.device_note(); }
+
+bool FrameRenderer::on_cuda_device() const { return impl_->context.on_cuda_device(); }
+
+std::string FrameRenderer::cuda_sharing_note() const { return impl_->sharing_note; }
+
 Camera FrameRenderer::camera_for(const RenderBox& container) const {
   return camera_ ? *camera_ : default_camera(container, static_cast<float>(width_) / static_cast<float>(height_));
+}
+
+void FrameRenderer::set_body_particles(const std::vector<Float3>& positions, float radius, Rgb colour) {
+  impl_->context.make_current();
+  impl_->points.upload_bodies(positions);
+  body_radius_ = radius;
+  body_colour_ = colour;
+}
+
+void FrameRenderer::upload_particles(const std::vector<Float3>& positions, const std::vector<float>& speed) {
+  if (positions.size() != speed.size())
+    throw RenderError("render: " + std::to_string(positions.size()) + " positions but " +
+                      std::to_string(speed.size()) + " speeds");
+  constexpr int k = PointRenderer::kFloatsPerParticle;
+  packed_.resize(positions.size() * k);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    float* p = packed_.data() + k * i;
+    p[0] = positions[i][0];
+    p[1] = positions[i][1];
+    p[2] = positions[i][2];
+    p[3] = speed[i];
+  }
+  impl_->context.make_current();
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+  // A reallocation would leave a CUDA registration pointing at the old storage.
+  if (positions.size() > impl_->points.particle_capacity()) impl_->shared.reset();
+#endif
+  impl_->points.upload_particles(packed_.data(), positions.size());
+}
+
+bool FrameRenderer::write_particles_from_cuda(std::size_t count,
+                                              const std::function<bool(void* device_float4)>& write) {
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+  Impl& m = *impl_;
+  if (m.sharing_failed) return false;
+  m.context.make_current();
+  if (count > m.points.particle_capacity()) {
+    m.shared.reset();  // unregister before the storage is replaced
+    m.points.ensure_particle_capacity(count);
+  }
+  if (count == 0) return true;
+  if (!m.shared) {
+    try {
+      m.shared = std::make_unique<CudaGlBuffer>(m.points.particle_buffer());
+    } catch (const RenderError& e) {
+      m.sharing_failed = true;
+      m.sharing_note = std::string("unavailable, particles are uploaded from the host: ") + e.what();
+      return false;
+    }
+  }
+  const std::size_t need = count * PointRenderer::kFloatsPerParticle * sizeof(float);
+  const bool wrote = m.shared->write([&](void* p, std::size_t bytes) {
+    if (bytes < need)
+      throw RenderError("CUDA-GL sharing: the mapped buffer has " + std::to_string(bytes) + " bytes, " +
+                        std::to_string(need) + " needed");
+    return write(p);
+  });
+  if (wrote) m.sharing_note = "on: CUDA writes the vertex buffer (cudaGraphicsGLRegisterBuffer), no copy through the host";
+  else m.sharing_note = "declined by the engine (its backend has no device state): particles are uploaded";
+  return wrote;
+#else
+  (void)count;
+  (void)write;
+  return false;
+#endif
 }
 
 void FrameRenderer::render(const std::vector<Float3>& positions, const std::vector<float>& speed,
                            const RenderBox& container, float particle_radius, float speed_max) {
   draw(positions, speed, container, particle_radius, speed_max);
+  read_back_now();
+}
+
+void FrameRenderer::render_buffered(std::size_t count, const RenderBox& container, float particle_radius,
+                                    float speed_max) {
+  draw_buffered(count, container, particle_radius, speed_max);
+  read_back_now();
+}
+
+void FrameRenderer::read_back_now() {
+  last_draw_gpu_ms_ = impl_->points.last_draw_gpu_ms();
   impl_->points.read_pixels(bottom_up_);
   const std::size_t row = static_cast<std::size_t>(width_) * 4;
   top_down_.resize(bottom_up_.size());
@@ -42,10 +146,22 @@ void FrameRenderer::render(const std::vector<Float3>& positions, const std::vect
 
 void FrameRenderer::draw(const std::vector<Float3>& positions, const std::vector<float>& speed,
                          const RenderBox& container, float particle_radius, float speed_max) {
+  upload_particles(positions, speed);
+  draw_buffered(positions.size(), container, particle_radius, speed_max);
+}
+
+void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container, float particle_radius,
+                                  float speed_max) {
   impl_->context.make_current();
-  impl_->points.draw(camera_for(container), positions, speed, draw_container_ ? &container : nullptr,
-                     particle_radius, speed_max);
-  if (overlay_) impl_->points.draw_overlay(overlay_triangles(width_, height_, speed_max, time_s_));
+  ParticleStyle style;
+  style.radius = particle_radius;
+  style.speed_min = speed_min_;
+  style.speed_max = speed_max;
+  style.body_radius = body_radius_;
+  style.body_colour = body_colour_;
+  impl_->points.draw(camera_for(container), count, draw_container_ ? &container : nullptr, style);
+  if (overlay_) impl_->points.draw_overlay(overlay_triangles(width_, height_, speed_min_, speed_max, time_s_));
+  impl_->points.end_frame();
 }
 
 static_assert(FrameRenderer::kReadBackSlots == PointRenderer::kReadBackSlots);
@@ -55,9 +171,9 @@ bool FrameRenderer::start_read_back() {
   return impl_->points.start_read_back();
 }
 
-bool FrameRenderer::collect_read_back(std::vector<uint8_t>& rgba_bottom_up) {
+bool FrameRenderer::collect_read_back(std::vector<uint8_t>& rgba_bottom_up, double* gpu_draw_ms) {
   impl_->context.make_current();
-  return impl_->points.collect_read_back(rgba_bottom_up);
+  return impl_->points.collect_read_back(rgba_bottom_up, gpu_draw_ms);
 }
 
 int FrameRenderer::pending_read_backs() const { return impl_->points.pending_read_backs(); }

@@ -1,6 +1,11 @@
 // What the program sees of the renderer: a headless GL context, a frame size, particles in,
-// PNG out. No GL types here. The context is current on the constructing thread: create, render
-// and write from that thread.
+// PNG out. No GL or CUDA types here. The context is current on the constructing thread:
+// create, render and write from that thread.
+//
+// Particles reach the GL vertex buffer one of two ways: uploaded from the host
+// (upload_particles, or the draw/render forms that take vectors), or written there by CUDA
+// without passing through the host (write_particles_from_cuda; builds with CUDA, on an NVIDIA
+// GL context on the same GPU). Either way draw_buffered() draws what the buffer holds.
 #pragma once
 
 #include "render/camera.h"
@@ -9,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,14 +24,18 @@ namespace dfpbf::render {
 
 class FrameRenderer {
  public:
-  // Starts EGL and OpenGL 4.5 core; throws RenderError saying what is missing.
-  FrameRenderer(int width, int height);
+  // Starts EGL and OpenGL 4.5 core; throws RenderError saying what is missing. cuda_device >= 0
+  // asks for the EGL device that is that CUDA device (EGL_NV_device_cuda), so that CUDA can
+  // share the vertex buffer; device_note() says whether it got it.
+  FrameRenderer(int width, int height, int cuda_device = -1);
   ~FrameRenderer();
   FrameRenderer(const FrameRenderer&) = delete;
   FrameRenderer& operator=(const FrameRenderer&) = delete;
 
   std::string renderer_name() const;  // GL_RENDERER
   std::string description() const;   // GL_RENDERER, GL_VERSION, EGL platform, MSAA samples
+  std::string device_note() const;    // which EGL device, and how it was chosen
+  bool on_cuda_device() const;        // the EGL device is the CUDA device asked for
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -34,6 +44,13 @@ class FrameRenderer {
   Camera camera_for(const RenderBox& container) const;
   // Whether render() draws the container's edges (default true).
   void set_draw_container(bool on) { draw_container_ = on; }
+  // The bottom of the colour map (default 0 m/s); the top is the speed_max of each draw.
+  void set_speed_min(float speed_min) { speed_min_ = speed_min; }
+  float speed_min() const { return speed_min_; }
+
+  // Body particles (the container's boundary samples, rigid bodies as their particles): drawn
+  // with every frame in one colour (kBodyColour unless given), radius in m; empty: none.
+  void set_body_particles(const std::vector<Float3>& positions, float radius, Rgb colour = kBodyColour);
 
   // Whether frames carry the overlay (render/overlay.h: the colour bar in m/s along the right
   // edge, the simulated time top left; default true), and the time it shows.
@@ -41,27 +58,42 @@ class FrameRenderer {
   void set_time(double seconds) { time_s_ = seconds; }
 
   // Draws one frame and reads it back; speed[i] is |v| of particle i, coloured through
-  // speed_colour(speed, speed_max).
+  // speed_colour(speed, speed_min, speed_max).
   void render(const std::vector<Float3>& positions, const std::vector<float>& speed, const RenderBox& container,
               float particle_radius, float speed_max);
+  // The same for the particles already in the vertex buffer (the first `count`).
+  void render_buffered(std::size_t count, const RenderBox& container, float particle_radius, float speed_max);
 
-  // The same in steps, for a caller that keeps drawing while frames travel back: draw() only
-  // draws; start_read_back() queues the read-back of the last draw into one of two pixel-buffer
-  // objects (false when both hold frames not yet collected: collect first);
+  // The vertex buffer: x, y, z, speed (4 floats) a particle.
+  void upload_particles(const std::vector<Float3>& positions, const std::vector<float>& speed);
+  // Maps the buffer (grown to `count` particles) for CUDA and calls write(device pointer to
+  // count float4s), which returns whether it wrote them; unmaps. Returns false, the buffer
+  // untouched, where CUDA cannot share it: a build without CUDA, a GL context on another GPU or
+  // on Mesa, or a write() that declined. cuda_sharing_note() says which.
+  bool write_particles_from_cuda(std::size_t count, const std::function<bool(void* device_float4)>& write);
+  std::string cuda_sharing_note() const;
+
+  // draw() only draws; start_read_back() queues the read-back of the last draw into one of two
+  // pixel-buffer objects (false when both hold frames not yet collected: collect first);
   // collect_read_back() copies the oldest started frame out (RGBA8, bottom row first; false
-  // when none is pending). pixels() is not touched by these.
+  // when none is pending), with that frame's GPU draw time in ms when asked (NaN: not timed).
+  // pixels() is not touched by these.
   void draw(const std::vector<Float3>& positions, const std::vector<float>& speed, const RenderBox& container,
             float particle_radius, float speed_max);
+  void draw_buffered(std::size_t count, const RenderBox& container, float particle_radius, float speed_max);
   static constexpr int kReadBackSlots = 2;
   bool start_read_back();
-  bool collect_read_back(std::vector<uint8_t>& rgba_bottom_up);
+  bool collect_read_back(std::vector<uint8_t>& rgba_bottom_up, double* gpu_draw_ms = nullptr);
   int pending_read_backs() const;
+  // The GPU time of the last render()/render_buffered() draw in ms (NaN when not timed).
+  double last_draw_gpu_ms() const { return last_draw_gpu_ms_; }
   // The last frame: RGBA8, top row first, width * height * 4 bytes.
   const std::vector<uint8_t>& pixels() const { return top_down_; }
   // The last frame as PNG (through PATH.partial and a rename).
   void write_png(const std::string& path) const;
 
  private:
+  void read_back_now();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int width_, height_;
@@ -69,6 +101,11 @@ class FrameRenderer {
   bool draw_container_ = true;
   bool overlay_ = true;
   double time_s_ = 0.0;
+  float speed_min_ = 0.0f;
+  float body_radius_ = 0.025f;
+  Rgb body_colour_ = kBodyColour;
+  double last_draw_gpu_ms_ = 0.0;
+  std::vector<float> packed_;
   std::vector<uint8_t> bottom_up_, top_down_;
 };
 

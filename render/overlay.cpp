@@ -12,7 +12,6 @@ namespace dfpbf::render {
 
 namespace {
 
-constexpr int kTicks = 5;  // 0, 1/4, 1/2, 3/4 and 1 of speed_max
 constexpr float kTextGrey = 0.92f;
 constexpr int kLabelChars = 5;  // "12.34"
 
@@ -84,13 +83,24 @@ OverlayLayout overlay_layout(int width, int height) {
   return l;
 }
 
-float overlay_bar_speed(const OverlayLayout& l, int y, float speed_max) {
+float overlay_bar_speed(const OverlayLayout& l, int y, float speed_min, float speed_max) {
   const float h = static_cast<float>(l.bar.y1 - l.bar.y0);
   const float f = (static_cast<float>(l.bar.y1 - y) - 0.5f) / h;
-  return std::clamp(f, 0.0f, 1.0f) * speed_max;
+  return speed_min + std::clamp(f, 0.0f, 1.0f) * (speed_max - speed_min);
 }
 
-std::vector<float> overlay_triangles(int width, int height, float speed_max, double time_s) {
+PixelRect overlay_tick_mark(const OverlayLayout& l, int k) {
+  const int s = l.scale;
+  const float h = static_cast<float>(l.bar.y1 - l.bar.y0);
+  const float f = static_cast<float>(k) / (kOverlayTicks - 1);
+  const int y = static_cast<int>(std::lround(l.bar.y1 - f * h));
+  const int y0 = std::min(y, l.bar.y1 - s);  // the bottom tick stays on the bar's last row
+  return PixelRect{l.bar.x0 - 3 * s, y0, l.bar.x0, y0 + s};
+}
+
+int overlay_label_x(const OverlayLayout& l) { return l.bar.x1 + 3 * l.scale; }
+
+std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s) {
   const OverlayLayout l = overlay_layout(width, height);
   const int s = l.scale;
   const Rgb grey{kTextGrey, kTextGrey, kTextGrey};
@@ -103,16 +113,20 @@ std::vector<float> overlay_triangles(int width, int height, float speed_max, dou
   for (int b = 0; b < bands; ++b) {
     const float f0 = static_cast<float>(b) / bands, f1 = static_cast<float>(b + 1) / bands;  // from the bottom
     const float y_bottom = l.bar.y1 - f0 * h, y_top = l.bar.y1 - f1 * h;
+    const float span = speed_max - speed_min;
     push_rect(v, static_cast<float>(l.bar.x0), y_top, static_cast<float>(l.bar.x1), y_bottom,
-              speed_colour(f1 * speed_max, speed_max), speed_colour(f0 * speed_max, speed_max));
+              speed_colour(speed_min + f1 * span, speed_min, speed_max),
+              speed_colour(speed_min + f0 * span, speed_min, speed_max));
   }
-  // Ticks and their labels to the right of the bar; the unit above it.
-  for (int k = 0; k < kTicks; ++k) {
-    const float f = static_cast<float>(k) / (kTicks - 1);
-    const float y = l.bar.y1 - f * h;
-    const float y0 = std::min(y, static_cast<float>(l.bar.y1) - s);
-    push_rect(v, static_cast<float>(l.bar.x1), y0, static_cast<float>(l.bar.x1 + 2 * s), y0 + s, grey, grey);
-    push_text(v, label(f * speed_max, speed_max), static_cast<float>(l.bar.x1 + 3 * s), y0 - 3 * s, s, grey);
+  // Tick marks on the bar's left, their labels on its right (centred on the tick's row); the
+  // unit above the bar.
+  for (int k = 0; k < kOverlayTicks; ++k) {
+    const PixelRect t = overlay_tick_mark(l, k);
+    push_rect(v, static_cast<float>(t.x0), static_cast<float>(t.y0), static_cast<float>(t.x1),
+              static_cast<float>(t.y1), grey, grey);
+    const float f = static_cast<float>(k) / (kOverlayTicks - 1);
+    push_text(v, label(speed_min + f * (speed_max - speed_min), speed_max), static_cast<float>(overlay_label_x(l)),
+              static_cast<float>(t.y0 - 3 * s), s, grey);
   }
   push_text(v, "m/s", static_cast<float>(l.bar.x0), static_cast<float>(l.bar.y0 - 12 * s), s, grey);
 

@@ -10,6 +10,7 @@
 #include <glm/mat4x4.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -29,16 +30,47 @@ struct PointRenderer::Gl {
   GlProgram lines{"lines", shaders::lines_vert, shaders::lines_frag};
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_colour = 0;
-  GLuint point_vao = 0, position_vbo = 0, speed_vbo = 0;
+  GLuint point_vao = 0, particle_vbo = 0;  // fluid: x, y, z, speed a particle
+  GLuint body_vao = 0, body_vbo = 0;       // bodies: the same layout, speed unused
   GLuint line_vao = 0, line_vbo = 0;
   GlProgram overlay{"overlay", shaders::overlay_vert, shaders::overlay_frag};
   GLuint overlay_vao = 0, overlay_vbo = 0;
   GLuint pbo[kReadBackSlots] = {};
   int pbo_next = 0;     // the slot the next start_read_back() uses
   int pbo_pending = 0;  // slots started and not yet collected (the oldest is pbo_next - pending)
+  // GPU timing: one GL_TIME_ELAPSED query a read-back slot, so that a frame's time travels
+  // with its pixels and is read when they are (no extra wait).
+  GLuint query[kReadBackSlots] = {};
+  int timing_slot = -1;                    // the query running, or last ended and not yet bound
+  bool timing_running = false;
+  bool slot_timed[kReadBackSlots] = {};
   int samples = 1;
-  std::size_t capacity = 0;  // particles the VBOs hold
+  std::size_t capacity = 0;       // particles the fluid buffer holds
+  std::size_t body_count = 0;
+  glm::mat4 view{1.0f}, proj{1.0f};
 };
+
+namespace {
+
+GLuint make_point_vao(GLuint& vbo) {
+  GLuint vao = 0;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(1, &vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glVertexAttribPointer(0, PointRenderer::kFloatsPerParticle, GL_FLOAT, GL_FALSE,
+                        PointRenderer::kFloatsPerParticle * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
+  return vao;
+}
+
+double query_ms(GLuint q) {
+  GLuint64 ns = 0;
+  glGetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
+  return static_cast<double>(ns) * 1e-6;
+}
+
+}  // namespace
 
 PointRenderer::PointRenderer(int width, int height) : width_(width), height_(height) {
   GLint max_size = 0;
@@ -74,16 +106,8 @@ PointRenderer::PointRenderer(int width, int height) : width_(width), height_(hei
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RenderError("the resolve framebuffer is incomplete");
 
-  glGenVertexArrays(1, &g.point_vao);
-  glBindVertexArray(g.point_vao);
-  glGenBuffers(1, &g.position_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.position_vbo);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(0);
-  glGenBuffers(1, &g.speed_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.speed_vbo);
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
+  g.point_vao = make_point_vao(g.particle_vbo);
+  g.body_vao = make_point_vao(g.body_vbo);
 
   glGenVertexArrays(1, &g.line_vao);
   glBindVertexArray(g.line_vao);
@@ -109,14 +133,17 @@ PointRenderer::PointRenderer(int width, int height) : width_(width), height_(hei
     glBufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4, nullptr, GL_STREAM_READ);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  glGenQueries(kReadBackSlots, g.query);
   check_gl("PointRenderer set-up");
 }
 
 PointRenderer::~PointRenderer() {
   if (!gl_) return;
   Gl& g = *gl_;
-  glDeleteBuffers(1, &g.position_vbo);
-  glDeleteBuffers(1, &g.speed_vbo);
+  glDeleteQueries(kReadBackSlots, g.query);
+  glDeleteBuffers(1, &g.particle_vbo);
+  glDeleteBuffers(1, &g.body_vbo);
+  glDeleteVertexArrays(1, &g.body_vao);
   glDeleteBuffers(1, &g.line_vbo);
   glDeleteBuffers(1, &g.overlay_vbo);
   glDeleteVertexArrays(1, &g.overlay_vao);
@@ -132,17 +159,87 @@ PointRenderer::~PointRenderer() {
 
 int PointRenderer::samples() const { return gl_->samples; }
 
-void PointRenderer::draw(const Camera& camera, const std::vector<Float3>& positions, const std::vector<float>& speed,
-                         const RenderBox* container, float particle_radius, float speed_max) {
-  if (positions.size() != speed.size())
-    throw RenderError("render: " + std::to_string(positions.size()) + " positions but " +
-                      std::to_string(speed.size()) + " speeds");
+bool PointRenderer::ensure_particle_capacity(std::size_t count) {
   Gl& g = *gl_;
-  const glm::mat4 view = glm::lookAt(glm::vec3(camera.eye[0], camera.eye[1], camera.eye[2]),
-                                     glm::vec3(camera.target[0], camera.target[1], camera.target[2]),
-                                     glm::vec3(camera.up[0], camera.up[1], camera.up[2]));
-  const glm::mat4 proj = glm::perspective(glm::radians(camera.fov_y_deg), static_cast<float>(width_) / height_,
-                                          camera.near_plane, camera.far_plane);
+  if (count <= g.capacity) return false;
+  // Room for growth, so that a run whose particle count creeps up does not reallocate often.
+  const std::size_t capacity = std::max<std::size_t>(count, g.capacity + g.capacity / 4);
+  glBindBuffer(GL_ARRAY_BUFFER, g.particle_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(capacity * kFloatsPerParticle * sizeof(float)), nullptr,
+               GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  check_gl("PointRenderer::ensure_particle_capacity");
+  g.capacity = capacity;
+  return true;
+}
+
+std::size_t PointRenderer::particle_capacity() const { return gl_->capacity; }
+unsigned PointRenderer::particle_buffer() const { return gl_->particle_vbo; }
+
+void PointRenderer::upload_particles(const float* xyzs, std::size_t count) {
+  if (count == 0) return;
+  ensure_particle_capacity(count);
+  glBindBuffer(GL_ARRAY_BUFFER, gl_->particle_vbo);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(count * kFloatsPerParticle * sizeof(float)), xyzs);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  check_gl("PointRenderer::upload_particles");
+}
+
+void PointRenderer::upload_bodies(const std::vector<Float3>& positions) {
+  Gl& g = *gl_;
+  std::vector<float> packed(positions.size() * kFloatsPerParticle, 0.0f);
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    for (int k = 0; k < 3; ++k) packed[kFloatsPerParticle * i + k] = positions[i][k];
+  glBindBuffer(GL_ARRAY_BUFFER, g.body_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.size() * sizeof(float)), packed.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  g.body_count = positions.size();
+  check_gl("PointRenderer::upload_bodies");
+}
+
+void PointRenderer::draw_points(unsigned vao, std::size_t count, float radius, const Rgb* fixed_colour,
+                                const ParticleStyle& style) {
+  Gl& g = *gl_;
+  glUseProgram(g.points.id());
+  glUniformMatrix4fv(g.points.uniform("u_view"), 1, GL_FALSE, glm::value_ptr(g.view));
+  glUniformMatrix4fv(g.points.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(g.proj));
+  glUniform1f(g.points.uniform("u_radius"), radius);
+  glUniform1f(g.points.uniform("u_viewport_height"), static_cast<float>(height_));
+  glUniform2f(g.points.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
+  glUniform1f(g.points.uniform("u_speed_min"), style.speed_min);
+  glUniform1f(g.points.uniform("u_speed_max"), style.speed_max);
+  glUniform3fv(g.points.uniform("u_stops"), kColourStops, colour_stops()[0].data());
+  glUniform1i(g.points.uniform("u_fixed_colour_on"), fixed_colour ? 1 : 0);
+  if (fixed_colour) glUniform3fv(g.points.uniform("u_fixed_colour"), 1, fixed_colour->data());
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glBindVertexArray(vao);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count));
+}
+
+void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const RenderBox* container,
+                         const ParticleStyle& style) {
+  Gl& g = *gl_;
+  if (particle_count > g.capacity)
+    throw RenderError("render: " + std::to_string(particle_count) + " particles asked for, the vertex buffer holds " +
+                      std::to_string(g.capacity));
+  g.view = glm::lookAt(glm::vec3(camera.eye[0], camera.eye[1], camera.eye[2]),
+                       glm::vec3(camera.target[0], camera.target[1], camera.target[2]),
+                       glm::vec3(camera.up[0], camera.up[1], camera.up[2]));
+  g.proj = glm::perspective(glm::radians(camera.fov_y_deg), static_cast<float>(width_) / height_, camera.near_plane,
+                            camera.far_plane);
+  const glm::mat4& view = g.view;
+  const glm::mat4& proj = g.proj;
+
+  // A slot whose frame is still waiting to be collected keeps its query; the frame drawn while
+  // both are busy goes untimed.
+  if (g.timing_running) glEndQuery(GL_TIME_ELAPSED);
+  g.timing_running = false;
+  g.timing_slot = -1;
+  if (g.pbo_pending < kReadBackSlots) {
+    g.timing_slot = g.pbo_next;
+    glBeginQuery(GL_TIME_ELAPSED, g.query[g.timing_slot]);
+    g.timing_running = true;
+  }
 
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
   glViewport(0, 0, width_, height_);
@@ -153,32 +250,8 @@ void PointRenderer::draw(const Camera& camera, const std::vector<Float3>& positi
   glDepthFunc(GL_LESS);
   glEnable(GL_MULTISAMPLE);
 
-  if (!positions.empty()) {
-    glBindBuffer(GL_ARRAY_BUFFER, g.position_vbo);
-    const std::size_t n = positions.size();
-    if (n > g.capacity) {
-      glBufferData(GL_ARRAY_BUFFER, n * sizeof(Float3), positions.data(), GL_STREAM_DRAW);
-      glBindBuffer(GL_ARRAY_BUFFER, g.speed_vbo);
-      glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), speed.data(), GL_STREAM_DRAW);
-      g.capacity = n;
-    } else {
-      glBufferSubData(GL_ARRAY_BUFFER, 0, n * sizeof(Float3), positions.data());
-      glBindBuffer(GL_ARRAY_BUFFER, g.speed_vbo);
-      glBufferSubData(GL_ARRAY_BUFFER, 0, n * sizeof(float), speed.data());
-    }
-    const GLuint p = g.points.id();
-    glUseProgram(p);
-    glUniformMatrix4fv(g.points.uniform("u_view"), 1, GL_FALSE, glm::value_ptr(view));
-    glUniformMatrix4fv(g.points.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(proj));
-    glUniform1f(g.points.uniform("u_radius"), particle_radius);
-    glUniform1f(g.points.uniform("u_viewport_height"), static_cast<float>(height_));
-    glUniform2f(g.points.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
-    glUniform1f(g.points.uniform("u_speed_max"), speed_max);
-    glUniform3fv(g.points.uniform("u_stops"), kColourStops, colour_stops()[0].data());
-    glEnable(GL_PROGRAM_POINT_SIZE);
-    glBindVertexArray(g.point_vao);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(n));
-  }
+  if (particle_count > 0) draw_points(g.point_vao, particle_count, style.radius, nullptr, style);
+  if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
 
   if (container) {
     const Float3& a = container->min;
@@ -245,6 +318,23 @@ void PointRenderer::read_pixels(std::vector<uint8_t>& rgba) {
 
 int PointRenderer::pending_read_backs() const { return gl_->pbo_pending; }
 
+void PointRenderer::end_frame() {
+  Gl& g = *gl_;
+  if (!g.timing_running) return;
+  glEndQuery(GL_TIME_ELAPSED);
+  g.timing_running = false;
+  check_gl("PointRenderer::end_frame");
+}
+
+double PointRenderer::last_draw_gpu_ms() {
+  Gl& g = *gl_;
+  end_frame();
+  if (g.timing_slot < 0) return std::nan("");
+  const double ms = query_ms(g.query[g.timing_slot]);
+  check_gl("PointRenderer::last_draw_gpu_ms");
+  return ms;
+}
+
 bool PointRenderer::start_read_back() {
   Gl& g = *gl_;
   if (g.pbo_pending == kReadBackSlots) return false;
@@ -253,13 +343,16 @@ bool PointRenderer::start_read_back() {
   glBindBuffer(GL_PIXEL_PACK_BUFFER, g.pbo[g.pbo_next]);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);  // into the buffer object
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  end_frame();
+  g.slot_timed[g.pbo_next] = g.timing_slot == g.pbo_next;
+  g.timing_slot = -1;  // the query now belongs to the slot's frame
   g.pbo_next = (g.pbo_next + 1) % kReadBackSlots;
   ++g.pbo_pending;
   check_gl("PointRenderer::start_read_back");
   return true;
 }
 
-bool PointRenderer::collect_read_back(std::vector<uint8_t>& rgba) {
+bool PointRenderer::collect_read_back(std::vector<uint8_t>& rgba, double* gpu_draw_ms) {
   Gl& g = *gl_;
   if (g.pbo_pending == 0) return false;
   const int slot = (g.pbo_next - g.pbo_pending + kReadBackSlots) % kReadBackSlots;
@@ -274,6 +367,8 @@ bool PointRenderer::collect_read_back(std::vector<uint8_t>& rgba) {
   std::memcpy(rgba.data(), p, bytes);
   glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  if (gpu_draw_ms) *gpu_draw_ms = g.slot_timed[slot] ? query_ms(g.query[slot]) : std::nan("");
+  g.slot_timed[slot] = false;
   --g.pbo_pending;
   check_gl("PointRenderer::collect_read_back");
   return true;

@@ -1,19 +1,34 @@
-// Draws particles (lit sphere impostors, coloured by speed) and the container's edges into an
-// offscreen framebuffer (4x MSAA where the driver has it, resolved to one sample) and reads the
-// pixels back. Needs the GL context current; no GL types in this header.
+// Draws particles (lit sphere impostors, coloured by speed), body particles (one colour) and the
+// container's edges into an offscreen framebuffer (4x MSAA where the driver has it, resolved to
+// one sample) and reads the pixels back. Needs the GL context current; no GL types in this
+// header.
 #pragma once
 
 #include "render/camera.h"
+#include "render/colour_map.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace dfpbf::render {
 
+// How one frame's particles look.
+struct ParticleStyle {
+  float radius = 0.025f;           // fluid particles' sphere radius, m
+  float speed_min = 0.0f;          // the colour map's range, m/s (colour_map.h)
+  float speed_max = 1.0f;
+  float body_radius = 0.025f;      // body particles' sphere radius, m
+  Rgb body_colour = kBodyColour;
+};
+
 class PointRenderer {
  public:
+  // One particle in the vertex buffer: x, y, z, speed (the layout CUDA writes directly).
+  static constexpr int kFloatsPerParticle = 4;
+
   PointRenderer(int width, int height);  // throws RenderError
   ~PointRenderer();
   PointRenderer(const PointRenderer&) = delete;
@@ -21,26 +36,44 @@ class PointRenderer {
 
   int samples() const;  // MSAA samples of the drawing framebuffer
 
-  // positions and speed of the same length; container drawn as lines unless null.
-  void draw(const Camera& camera, const std::vector<Float3>& positions, const std::vector<float>& speed,
-            const RenderBox* container, float particle_radius, float speed_max);
+  // The fluid particles' vertex buffer. ensure_particle_capacity grows it to hold `count`
+  // particles (it never shrinks) and returns true when it replaced the buffer's storage (a
+  // CUDA registration of the old storage is then invalid: unregister before calling it).
+  bool ensure_particle_capacity(std::size_t count);
+  std::size_t particle_capacity() const;
+  unsigned particle_buffer() const;  // its GL name
+  // Copies count * kFloatsPerParticle floats from the host into the buffer (growing it).
+  void upload_particles(const float* xyzs, std::size_t count);
+  // The body particles (boundary samples, rigid bodies as particles); empty: none drawn.
+  void upload_bodies(const std::vector<Float3>& positions);
+
+  // The first particle_count particles of the buffer and the bodies; the container as lines
+  // unless null. The GPU time of the draw is measured (GL timer query) and comes back with the
+  // frame's read-back (collect_read_back) or from last_draw_gpu_ms().
+  void draw(const Camera& camera, std::size_t particle_count, const RenderBox* container, const ParticleStyle& style);
   // Draws the overlay triangles (overlay_triangles(): x, y, r, g, b a vertex, pixels from the
-  // top-left) over the last draw(), without depth test.
+  // top-left) over the last draw(), without depth test; counted in the draw's GPU time.
   void draw_overlay(const std::vector<float>& triangles);
+  // Ends the GPU timing of the frame drawn (call after draw() and draw_overlay()).
+  void end_frame();
+  // The last frame's GPU draw time in ms (waits for the GPU); NaN when it was not timed.
+  double last_draw_gpu_ms();
   // RGBA8, bottom row first (GL's order), width * height * 4 bytes.
   void read_pixels(std::vector<uint8_t>& rgba);
 
   // Asynchronous read-back through pixel-buffer objects, kReadBackSlots in rotation: start
   // queues a glReadPixels of the last drawn frame into a free slot (false, doing nothing, when
   // every slot holds a frame not yet collected); collect maps the oldest started slot and
-  // copies it (bottom row first) into rgba (false when none is pending).
+  // copies it (bottom row first) into rgba (false when none is pending), with that frame's GPU
+  // draw time in gpu_draw_ms when asked (NaN when it was not timed).
   static constexpr int kReadBackSlots = 2;
   bool start_read_back();
-  bool collect_read_back(std::vector<uint8_t>& rgba);
+  bool collect_read_back(std::vector<uint8_t>& rgba, double* gpu_draw_ms = nullptr);
   int pending_read_backs() const;
 
  private:
   void resolve();  // the multisampled framebuffer into the one-sample one
+  void draw_points(unsigned vao, std::size_t count, float radius, const Rgb* fixed_colour, const ParticleStyle& style);
   struct Gl;
   std::unique_ptr<Gl> gl_;
   int width_, height_;

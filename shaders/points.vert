@@ -1,31 +1,37 @@
 #version 450 core
 // Particles as GL_POINTS: one sprite a particle, large enough to hold its sphere's silhouette;
-// points.frag intersects the view ray with the sphere. Colour from the speed through the ramp
-// of render/colour_map.cpp: t = sqrt(clamp(speed / speed_max, 0, 1)).
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in float a_speed;
+// points.frag intersects the view ray with the sphere. One vertex = 4 floats (x, y, z, speed),
+// the layout CUDA writes into the buffer directly (cuda/render_attributes.cu). Colour from the
+// speed through the ramp of render/colour_map.cpp,
+// t = sqrt(clamp((speed - speed_min) / (speed_max - speed_min), 0, 1)), or one fixed colour
+// for body particles (u_fixed_colour_on).
+layout(location = 0) in vec4 a_position_speed;
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
 uniform float u_radius;
 uniform float u_viewport_height;
+uniform float u_speed_min;
 uniform float u_speed_max;
 uniform vec3 u_stops[4];
+uniform bool u_fixed_colour_on;
+uniform vec3 u_fixed_colour;
 
 out vec3 v_center_view;
 out vec3 v_colour;
 
 vec3 ramp(float speed) {
-  float t = (u_speed_max > 0.0 && speed > 0.0) ? sqrt(min(speed / u_speed_max, 1.0)) : 0.0;
+  float span = u_speed_max - u_speed_min;
+  float t = (span > 0.0 && speed > u_speed_min) ? sqrt(min((speed - u_speed_min) / span, 1.0)) : 0.0;
   float u = t * 3.0;
   int i = min(int(u), 2);
   return mix(u_stops[i], u_stops[i + 1], u - float(i));
 }
 
 void main() {
-  vec4 p = u_view * vec4(a_position, 1.0);
+  vec4 p = u_view * vec4(a_position_speed.xyz, 1.0);
   v_center_view = p.xyz;
-  v_colour = ramp(a_speed);
+  v_colour = u_fixed_colour_on ? u_fixed_colour : ramp(a_position_speed.w);
   gl_Position = u_proj * p;
   // The projected diameter r * P11 * H / w, with room for the perspective bulge.
   float w = max(gl_Position.w, 1e-6);

@@ -89,6 +89,16 @@ class Backend {
   // build_neighbourhoods), and the device memory the backend holds (0 on the CPU).
   virtual double time_bare_neighbour_pass(int repeats) = 0;
   virtual std::size_t device_bytes() const { return 0; }
+  // The renderer's attributes straight into a device buffer (CUDA-GL sharing, no copy through
+  // the host): x, y, z and |v| of every fluid particle, 4 floats each, into `capacity` float4
+  // slots at device_float4 (a CUDA device pointer). Returns once they are written, or false,
+  // writing nothing, where the state is not in device memory (the CPU backend): the caller then
+  // uploads from download().
+  virtual bool write_render_attributes(void* device_float4, std::size_t capacity) {
+    (void)device_float4;
+    (void)capacity;
+    return false;
+  }
   // The step's neighbour sets (compressed rows, grid order), for the tests.
   virtual void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                         std::vector<uint32_t>& boundary_offsets,
