@@ -2,6 +2,8 @@
 // (docs/scenes.md). It is the only thing the engine and the independent CPU reference share.
 #pragma once
 
+#include "scene/render_settings.h"
+
 #include <glm/vec3.hpp>
 
 #include <string>
@@ -89,6 +91,7 @@ struct Scene {
   SolverSettings solver;
   TimeSettings time;
   OutputSettings output;
+  RenderSettings render;            // how frames look (the "render" section)
 
   double support_radius() const { return 4.0 * particle_radius; }
   double lattice_spacing() const { return 2.0 * particle_radius; }

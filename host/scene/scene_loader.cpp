@@ -74,6 +74,8 @@ const SchemaNode& schema() {
         object("time", {leaf("mode"), leaf("dt"), leaf("cfl_factor"), leaf("dt_min"),
                         leaf("duration"), leaf("steps")}),
         object("output", {leaf("vtk_every")}),
+        object("render", {object("camera", {leaf("position"), leaf("look_at"), leaf("up"), leaf("fov")}),
+                          leaf("fps"), leaf("speed_min"), leaf("speed_max"), leaf("show_boundary")}),
     });
   }();
   return root;
@@ -705,6 +707,54 @@ void read_time(Reader& rd, const json& t, TimeSettings& out) {
   if (auto v = rd.integer(t, p, "steps", 0, 0)) out.steps = *v;
 }
 
+// The "render" section (scene/render_settings.h): camera, frame rate, colour range, what is drawn.
+void read_render(Reader& rd, const json& r, RenderSettings& out) {
+  const std::string p = "render";
+  const std::string camera_expect =
+      "an object {\"position\": [x, y, z], \"look_at\": [x, y, z], \"up\": [x, y, z], \"fov\": degrees}";
+  if (const json* c = rd.section(r, p, "camera", false, camera_expect)) {
+    const std::string cp = "render.camera";
+    const auto eye = rd.vec3(*c, cp, "position");
+    const auto target = rd.vec3(*c, cp, "look_at");
+    const auto up = rd.vec3(*c, cp, "up", glm::dvec3(0.0, 0.0, 1.0));
+    const Rule fov_rule{"a vertical field of view in degrees, in (0, 180)", [](double x) { return x > 0.0 && x < 180.0; }};
+    const auto fov = rd.number(*c, cp, "fov", fov_rule, 40.0);
+    bool ok = eye && target && up && fov;
+    if (eye && target) {
+      const glm::dvec3 d = *target - *eye;
+      if (!(d.x * d.x + d.y * d.y + d.z * d.z > 1e-18)) {
+        rd.fail("render.camera.look_at", "a point other than render.camera.position " + fmt(*eye), c->at("look_at"));
+        ok = false;
+      } else if (up) {
+        const glm::dvec3 x{d.y * up->z - d.z * up->y, d.z * up->x - d.x * up->z, d.x * up->y - d.y * up->x};
+        const double dd = d.x * d.x + d.y * d.y + d.z * d.z, uu = up->x * up->x + up->y * up->y + up->z * up->z;
+        if (!(x.x * x.x + x.y * x.y + x.z * x.z > 1e-12 * dd * uu)) {
+          const json shown_up = Reader::member(*c, "up") ? *Reader::member(*c, "up") : json::array({0, 0, 1});
+          rd.fail("render.camera.up", "a direction not parallel to the view direction look_at - position " + fmt(d),
+                  shown_up);
+          ok = false;
+        }
+      }
+    }
+    if (ok) out.camera = RenderCamera{*eye, *target, *up, *fov};
+  }
+  if (auto v = rd.number(r, p, "fps", positive(), 30.0)) out.fps = *v;
+  const auto lo = rd.number(r, p, "speed_min", non_negative(), 0.0);
+  if (lo) out.speed_min = *lo;
+  if (const json* w = Reader::member(r, "speed_max")) {
+    const std::string expect =
+        lo ? "\"auto\" or a number > render.speed_min (" + fmt(*lo) + ")" : "\"auto\" or a number > render.speed_min";
+    if (w->is_string() && w->get<std::string>() == "auto") {
+      out.speed_max.reset();
+    } else if (w->is_number() && std::isfinite(w->get<double>()) && w->get<double>() > lo.value_or(0.0)) {
+      out.speed_max = w->get<double>();
+    } else {
+      rd.fail("render.speed_max", expect, *w);
+    }
+  }
+  if (auto v = rd.boolean(r, p, "show_boundary", false)) out.show_boundary = *v;
+}
+
 Scene read_scene(const json& root, const std::string& origin, const std::vector<Applied>& overridden) {
   Reader rd(origin, overridden);
   Scene scene;
@@ -849,6 +899,11 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
   }
   if (const json* o = rd.section(root, "", "output", false, "an object {\"vtk_every\": integer}")) {
     if (auto v = rd.integer(*o, "output", "vtk_every", 0, 0)) scene.output.vtk_every = *v;
+  }
+  if (const json* r = rd.section(root, "", "render", false,
+                                 "an object {\"camera\": {...}, \"fps\": number, \"speed_min\": number, "
+                                 "\"speed_max\": number or \"auto\", \"show_boundary\": true or false}")) {
+    read_render(rd, *r, scene.render);
   }
 
   if (!rd.errors().empty()) throw_all(rd.errors());
