@@ -84,7 +84,8 @@ endif()
 add_library(dfpbf_io STATIC
   host/io/metrics_writer.cpp
   host/io/vtk_writer.cpp
-  host/io/output_dir.cpp)
+  host/io/output_dir.cpp
+  host/io/frame_timings.cpp)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
 
 # The headless renderer (optional: DFPBF_RENDER, see render/CMakeLists.txt).
@@ -99,6 +100,8 @@ add_executable(dfpbf
   host/app/comparison.cpp
   host/app/progress.cpp
   host/app/video.cpp
+  host/app/frame_output.cpp
+  host/app/bench_frame_path.cpp
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})

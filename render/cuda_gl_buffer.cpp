@@ -15,8 +15,12 @@ namespace dfpbf::render {
 
 namespace {
 
+// A failure is cleared from CUDA's last-error slot before it is thrown: the run goes on without
+// sharing, and the engine's next launch check must not take it for its own.
 void check(cudaError_t e, const char* what) {
-  if (e != cudaSuccess) throw RenderError(std::string("CUDA-GL sharing: ") + what + ": " + cudaGetErrorString(e));
+  if (e == cudaSuccess) return;
+  cudaGetLastError();
+  throw RenderError(std::string("CUDA-GL sharing: ") + what + ": " + cudaGetErrorString(e));
 }
 
 cudaGraphicsResource_t as_resource(void* p) { return static_cast<cudaGraphicsResource_t>(p); }
@@ -26,22 +30,19 @@ cudaGraphicsResource_t as_resource(void* p) { return static_cast<cudaGraphicsRes
 CudaGlBuffer::CudaGlBuffer(unsigned gl_buffer) {
   int device = -1;
   check(cudaGetDevice(&device), "cudaGetDevice");
-  // Which CUDA devices the current GL context runs on. On a context that is not NVIDIA's
-  // (Mesa) this fails or names none; then sharing is impossible and the caller uploads.
+  // Which CUDA devices the current GL context runs on, where the driver says (a context that is
+  // not NVIDIA's fails here or names none). Only a list without the engine's device rules
+  // sharing out here; otherwise registration below is the test.
   unsigned count = 0;
   int devices[8] = {};
-  const cudaError_t listed = cudaGLGetDevices(&count, devices, 8, cudaGLDeviceListAll);
-  if (listed == cudaSuccess) {
+  if (cudaGLGetDevices(&count, devices, 8, cudaGLDeviceListAll) == cudaSuccess && count > 0) {
     bool same = false;
     for (unsigned i = 0; i < count && i < 8; ++i) same = same || devices[i] == device;
     if (!same)
-      throw RenderError(count == 0 ? "CUDA-GL sharing: the OpenGL context runs on no CUDA device"
-                                   : "CUDA-GL sharing: the OpenGL context runs on CUDA device " +
-                                         std::to_string(devices[0]) + ", the engine on device " +
-                                         std::to_string(device));
-  } else {
-    cudaGetLastError();  // clear it: registration below says whether sharing works
+      throw RenderError("CUDA-GL sharing: the OpenGL context runs on CUDA device " + std::to_string(devices[0]) +
+                        ", the engine on device " + std::to_string(device));
   }
+  cudaGetLastError();  // a failed query is no error of ours: clear it
   cudaGraphicsResource_t r = nullptr;
   check(cudaGraphicsGLRegisterBuffer(&r, static_cast<GLuint>(gl_buffer), cudaGraphicsRegisterFlagsWriteDiscard),
         "cudaGraphicsGLRegisterBuffer");

@@ -2,12 +2,18 @@
 #include "render/png_writer.h"
 #include "render/render_error.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace dfpbf::render {
 
-PngQueue::PngQueue(std::size_t capacity) : capacity_(capacity < 1 ? 1 : capacity) {
-  worker_ = std::thread([this] { work(); });
+PngQueue::PngQueue(std::size_t capacity, int workers) : capacity_(capacity < 1 ? 1 : capacity) {
+  for (int i = 0; i < (workers < 1 ? 1 : workers); ++i) workers_.emplace_back([this] { work(); });
+}
+
+int PngQueue::default_workers() {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(cores - 1, 1, 8);
 }
 
 PngQueue::~PngQueue() {
@@ -26,7 +32,7 @@ void PngQueue::rethrow_locked() {
 }
 
 void PngQueue::push(std::string path, std::shared_ptr<const std::vector<uint8_t>> rgba, int width, int height,
-                    bool bottom_up) {
+                    bool bottom_up, long tag) {
   using clock = std::chrono::steady_clock;
   std::unique_lock<std::mutex> lock(m_);
   if (stopping_) throw RenderError("PngQueue::push after finish(): " + path);
@@ -34,7 +40,7 @@ void PngQueue::push(std::string path, std::shared_ptr<const std::vector<uint8_t>
   changed_.wait(lock, [&] { return jobs_.size() < capacity_ || error_; });
   wait_ms_ += std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   rethrow_locked();
-  jobs_.push_back(Job{std::move(path), std::move(rgba), width, height, bottom_up});
+  jobs_.push_back(Job{std::move(path), std::move(rgba), width, height, bottom_up, tag});
   changed_.notify_all();
 }
 
@@ -44,7 +50,8 @@ void PngQueue::finish() {
     stopping_ = true;
     changed_.notify_all();
   }
-  if (worker_.joinable()) worker_.join();
+  for (std::thread& w : workers_)
+    if (w.joinable()) w.join();
   std::unique_lock<std::mutex> lock(m_);
   rethrow_locked();
 }
@@ -57,6 +64,11 @@ long PngQueue::written() const {
 double PngQueue::encode_ms() const {
   std::lock_guard<std::mutex> lock(m_);
   return encode_ms_;
+}
+
+std::vector<PngQueue::EncodeTime> PngQueue::encode_times() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return encode_times_;
 }
 
 void PngQueue::work() {
@@ -83,6 +95,7 @@ void PngQueue::work() {
       if (!error_) error_ = failed;
     } else {
       ++written_;
+      encode_times_.push_back(EncodeTime{job.tag, ms});
     }
     changed_.notify_all();
   }

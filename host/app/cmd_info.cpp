@@ -30,8 +30,19 @@ int info_command() {
   std::printf("methods: pbf, rpbf, dfpbf, rdfpbf\n");
 #if defined(DFPBF_HAVE_RENDER)
   try {
-    render::FrameRenderer probe(64, 64);
+    // The device the CUDA backend would take (--backend auto picks device 0 when there is one).
+    const int cuda_device = q.devices.empty() ? -1 : 0;
+    render::FrameRenderer probe(64, 64, cuda_device);
     std::printf("renderer: %s\n", probe.description().c_str());
+    std::printf("  render device: %s\n", probe.device_note().c_str());
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+    std::printf("  CUDA-GL sharing: built; %s\n",
+                probe.on_cuda_device()
+                    ? "the renderer is on the CUDA device, so a CUDA run shares the vertex buffer"
+                    : "not usable here (the renderer is not on a CUDA device): particles are uploaded");
+#else
+    std::printf("  CUDA-GL sharing: not built (no CUDA in this build): particles are uploaded\n");
+#endif
   } catch (const std::exception& e) {
     std::printf("renderer: none: %s\n", e.what());
   }

@@ -10,10 +10,8 @@
 #include "io/vtk_writer.h"
 #include "scene/sampling.h"
 
-#if defined(DFPBF_HAVE_RENDER)
-#include "render/frame_renderer.h"
-#include "render/png_queue.h"
-#endif
+#include "app/frame_output.h"
+#include "io/frame_timings.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,7 +20,6 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -65,134 +62,25 @@ void remove_stale_frames(const std::string& frames_dir) {
   }
 }
 
-// Frames at a fixed rate in simulated time: frame k at t = k / fps, rendered after the step
-// that reaches it (a step that passes several frame times renders its state for each). The
-// frame path keeps the simulation off the disk: the draw is read back through two pixel-buffer
-// objects in rotation (a frame is collected while the next one is drawn), and the PNGs are
-// encoded and written on a worker thread (render::PngQueue, 3 frames deep). finish() collects
-// and writes every frame started, also after Ctrl-C or a failed step.
-class FrameOutput {
- public:
-#if defined(DFPBF_HAVE_RENDER)
-  FrameOutput(const RunOptions& o, const Scene& scene) : fps_(o.fps) {
-    renderer_ = std::make_unique<render::FrameRenderer>(o.width, o.height);
-    const auto& c = scene.container;
-    box_.min = {static_cast<float>(c.min.x), static_cast<float>(c.min.y), static_cast<float>(c.min.z)};
-    box_.max = {static_cast<float>(c.max.x), static_cast<float>(c.max.y), static_cast<float>(c.max.z)};
-    radius_ = static_cast<float>(scene.particle_radius);
-    const double g = std::sqrt(scene.gravity.x * scene.gravity.x + scene.gravity.y * scene.gravity.y +
-                               scene.gravity.z * scene.gravity.z);
-    const double automatic = std::sqrt(2.0 * std::max(g, 1e-3) * std::max(c.max.z - c.min.z, 1e-3));
-    speed_max_ = static_cast<float>(o.speed_max > 0 ? o.speed_max : automatic);
-  }
-  ~FrameOutput() {
-    try {
-      finish();
-    } catch (...) {
-    }
-  }
-  std::string renderer_description() const { return renderer_->description(); }
-  float speed_max() const { return speed_max_; }
-
-  // Creates DIR/frames; call once the output folder exists.
-  void open(const std::string& frames_dir) {
-    dir_ = frames_dir;
-    std::filesystem::create_directories(dir_);
-    queue_ = std::make_unique<render::PngQueue>(3);
-  }
-
-  // Renders every frame whose time is at or before t.
-  void catch_up(Backend& b, double t) {
-    if (static_cast<double>(next_) > t * fps_ + 1e-6) return;
-    b.download(x_, v_, id_);
-    positions_.resize(x_.size());
-    speed_.resize(x_.size());
-    for (std::size_t i = 0; i < x_.size(); ++i) {
-      positions_[i] = {x_[i].x, x_[i].y, x_[i].z};
-      speed_[i] = std::sqrt(v_[i].x * v_[i].x + v_[i].y * v_[i].y + v_[i].z * v_[i].z);
-    }
-    std::vector<std::string> names;  // the frames this state stands for
-    while (static_cast<double>(next_) <= t * fps_ + 1e-6) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05ld.png", next_);
-      names.push_back(dir_ + "/" + name);
-      ++next_;
-    }
-    const auto t0 = clock::now();
-    renderer_->set_time(t);
-    renderer_->draw(positions_, speed_, box_, radius_, speed_max_);
-    const auto t1 = clock::now();
-    render_ms_ += ms(t0, t1);
-    if (!renderer_->start_read_back()) {  // both buffers busy: cannot happen, collect() keeps one free
-      collect_one();
-      renderer_->start_read_back();
-    }
-    readback_ms_ += ms(t1, clock::now());
-    pending_.push_back(std::move(names));
-    // Two in rotation: collect the previous frame now that this one is on its way.
-    while (renderer_->pending_read_backs() >= render::FrameRenderer::kReadBackSlots) collect_one();
-  }
-
-  // Collects every frame still in the read-back buffers and writes every queued PNG.
-  void finish() {
-    if (!queue_) return;
-    while (!pending_.empty()) collect_one();
-    queue_->finish();
-    written_ = queue_->written();
-    encode_ms_ = queue_->encode_ms();
-    wait_ms_ = queue_->wait_ms();
-  }
+#if !defined(DFPBF_HAVE_RENDER)
+class FrameOutput {};  // a build without the renderer has none
 #endif
-  long frames() const { return next_; }
-  long written() const { return written_; }
-  double mean_render_ms() const { return next_ > 0 ? render_ms_ / next_ : 0.0; }
-  double mean_readback_ms() const { return next_ > 0 ? readback_ms_ / next_ : 0.0; }
-  double mean_encode_ms() const { return written_ > 0 ? encode_ms_ / written_ : 0.0; }
-  double mean_wait_ms() const { return next_ > 0 ? wait_ms_ / next_ : 0.0; }
-  double fps() const { return fps_; }
 
- private:
-#if defined(DFPBF_HAVE_RENDER)
-  using clock = std::chrono::steady_clock;
-  static double ms(clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
-  }
-  void collect_one() {
-    const auto t0 = clock::now();
-    auto rgba = std::make_shared<std::vector<uint8_t>>();
-    if (!renderer_->collect_read_back(*rgba)) return;
-    readback_ms_ += ms(t0, clock::now());
-    std::vector<std::string> names = std::move(pending_.front());
-    pending_.pop_front();
-    for (std::string& n : names) queue_->push(std::move(n), rgba, renderer_->width(), renderer_->height(), true);
-  }
-  std::unique_ptr<render::FrameRenderer> renderer_;
-  std::unique_ptr<render::PngQueue> queue_;
-  std::deque<std::vector<std::string>> pending_;
-  render::RenderBox box_;
-  float radius_ = 0.0f, speed_max_ = 1.0f;
-  std::vector<Vec3> x_, v_;
-  std::vector<uint32_t> id_;
-  std::vector<render::Float3> positions_;
-  std::vector<float> speed_;
-#endif
-  double fps_ = 30.0;
-  std::string dir_;
-  long next_ = 0, written_ = 0;
-  double render_ms_ = 0.0, readback_ms_ = 0.0, encode_ms_ = 0.0, wait_ms_ = 0.0;
-};
-
-// Writes the frames still in flight (a run that stops early keeps every frame it started).
-void finish_frames(FrameOutput* frames) {
+// Writes the frames still in flight (a run that stops early keeps every frame it started), and
+// their timings as frames.csv.partial: like metrics.csv.partial, the rows of a run that did not
+// finish.
+void finish_frames(FrameOutput* frames, const OutputDir& out) {
 #if defined(DFPBF_HAVE_RENDER)
   if (!frames) return;
   try {
     frames->finish();
+    write_frame_timings(out.path("frames.csv.partial"), frames->timings());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dfpbf run: writing the last frames failed: %s\n", e.what());
   }
 #else
   (void)frames;
+  (void)out;
 #endif
 }
 
@@ -213,7 +101,13 @@ int run_command(const RunOptions& o) {
 #if defined(DFPBF_HAVE_RENDER)
   if (o.frames) {
     try {
-      frames = std::make_unique<FrameOutput>(o, scene);
+      FrameSettings fs;
+      fs.width = o.width;
+      fs.height = o.height;
+      fs.fps = o.fps;
+      fs.speed_max = o.speed_max;
+      fs.cuda_device = prepared.cuda_device;
+      frames = std::make_unique<FrameOutput>(fs, scene, initial);
     } catch (const render::RenderError& e) {
       std::fprintf(stderr, "dfpbf run: cannot render frames: %s\n  (--no-frames runs without them)\n", e.what());
       return kExitBadInput;
@@ -230,7 +124,7 @@ int run_command(const RunOptions& o) {
   OutputDir out(dir);
   out.remove_stale();
   remove_stale_frames(out.path("frames"));
-  for (const char* name : {"video.mp4", "video.mp4.partial"}) {
+  for (const char* name : {"video.mp4", "video.mp4.partial", "frames.csv", "frames.csv.partial"}) {
     std::error_code ec;
     std::filesystem::remove(out.path(name), ec);
   }
@@ -238,10 +132,12 @@ int run_command(const RunOptions& o) {
 #if defined(DFPBF_HAVE_RENDER)
   if (frames) {
     frames->open(out.path("frames"));
-    char note[512];
-    std::snprintf(note, sizeof note, "frames: %s/frame_NNNNN.png, %g a simulated second, %dx%d, colours 0 to %.2f m/s\n  renderer: %s",
-                  out.path("frames").c_str(), o.fps, o.width, o.height, frames->speed_max(),
-                  frames->renderer_description().c_str());
+    char note[2048];
+    std::snprintf(note, sizeof note,
+                  "frames: %s/frame_NNNNN.png, %g a simulated second, %dx%d, colours %.2f to %.2f m/s\n"
+                  "  renderer: %s\n  render device: %s",
+                  out.path("frames").c_str(), frames->fps(), o.width, o.height, frames->speed_min(),
+                  frames->speed_max(), frames->renderer_description().c_str(), frames->device_note().c_str());
     frames_note = note;
   }
 #endif
@@ -262,12 +158,12 @@ int run_command(const RunOptions& o) {
   try {
     if (vtk_every > 0) write_particles_vtk(sim.backend(), out.vtk_path(0));
 #if defined(DFPBF_HAVE_RENDER)
-    if (frames) frames->catch_up(sim.backend(), sim.time());
+    if (frames) frames->catch_up(sim.backend(), sim.time(), sim.steps_done());
 #endif
     while (!sim.done()) {
       if (g_interrupted) {
         progress.finish();
-        finish_frames(frames.get());
+        finish_frames(frames.get(), out);
         metrics.abandon("interrupted");
         std::signal(SIGINT, previous);
         std::fprintf(stderr, "dfpbf run: interrupted after step %ld; %s holds the steps so far, no run.json written\n",
@@ -282,12 +178,15 @@ int run_command(const RunOptions& o) {
       velocity_it += r.velocity_iterations;
       if (vtk_every > 0 && r.step % vtk_every == 0) write_particles_vtk(sim.backend(), out.vtk_path(r.step));
 #if defined(DFPBF_HAVE_RENDER)
-      if (frames) frames->catch_up(sim.backend(), sim.time());
+      if (frames) {
+        frames->add_simulation_ms(r.ms_total);
+        frames->catch_up(sim.backend(), sim.time(), r.step);
+      }
 #endif
     }
   } catch (const SimulationError& e) {
     progress.finish();
-    finish_frames(frames.get());
+    finish_frames(frames.get(), out);
     metrics.abandon(e.what());
     std::signal(SIGINT, previous);
     std::fprintf(stderr, "dfpbf run: simulation failed: %s\n  %s holds the steps before it; no run.json written\n",
@@ -296,16 +195,28 @@ int run_command(const RunOptions& o) {
   }
   progress.finish();
   // Every frame started is collected and written before the run counts as finished.
+  FrameTimingSummary fm;
+  long frame_count = 0, frames_written = 0;
+  double frame_fps = 0.0;
+  std::string sharing;
 #if defined(DFPBF_HAVE_RENDER)
-  if (frames) frames->finish();
+  if (frames) {
+    frames->finish();
+    write_frame_timings(out.path("frames.csv"), frames->timings());
+    fm = summarise_frame_timings(frames->timings());
+    frame_count = frames->frames();
+    frames_written = frames->written();
+    frame_fps = frames->fps();
+    sharing = frames->sharing_note();
+  }
 #endif
   std::signal(SIGINT, previous);
   metrics.finish();
 
   std::string video_line;
   bool video_made = false;
-  if (frames && frames->written() > 0) {
-    const VideoResult v = make_video(out.path("frames"), out.path("video.mp4"), frames->fps());
+  if (frames_written > 0) {
+    const VideoResult v = make_video(out.path("frames"), out.path("video.mp4"), frame_fps);
     video_made = v.made;
     video_line = v.message;
   }
@@ -324,12 +235,17 @@ int run_command(const RunOptions& o) {
       {"mean_step_ms", steps > 0 ? ms_sum / steps : 0.0},
       {"mean_density_iterations", steps > 0 ? static_cast<double>(density_it) / steps : 0.0},
       {"mean_velocity_iterations", steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0},
-      {"frames", frames ? frames->frames() : 0},
-      {"mean_render_ms", frames ? frames->mean_render_ms() : 0.0},
-      {"mean_readback_ms", frames ? frames->mean_readback_ms() : 0.0},
-      {"mean_encode_ms", frames ? frames->mean_encode_ms() : 0.0},
-      {"mean_png_ms", frames ? frames->mean_encode_ms() : 0.0},
-      {"mean_encode_wait_ms", frames ? frames->mean_wait_ms() : 0.0},
+      {"frames", frame_count},
+      {"frame_timings", frame_count > 0 ? nlohmann::json("frames.csv") : nlohmann::json(nullptr)},
+      {"median_frame_sim_ms", fm.sim_ms},
+      {"median_attributes_ms", fm.attributes_ms},
+      {"median_render_ms", fm.render_ms},
+      {"median_readback_ms", fm.readback_ms},
+      {"median_encode_ms", fm.encode_ms},
+      {"mean_render_ms", fm.mean_render_ms},
+      {"mean_readback_ms", fm.mean_readback_ms},
+      {"mean_encode_ms", fm.mean_encode_ms},
+      {"particles_to_gl", sharing.empty() ? nlohmann::json(nullptr) : nlohmann::json(sharing)},
       {"video", video_made ? nlohmann::json("video.mp4") : nlohmann::json(nullptr)},
       {"complete", true}};
   out.write_summary(summary.dump(2) + "\n");
@@ -338,11 +254,13 @@ int run_command(const RunOptions& o) {
               steps > 0 ? static_cast<double>(density_it) / steps : 0.0,
               steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0);
   std::printf("  %s, %s\n", out.path("metrics.csv").c_str(), out.path("run.json").c_str());
-  if (frames)
-    std::printf("  %ld frames in %s (a frame: %.1f ms render, %.1f ms read-back, %.1f ms PNG encode on the worker, "
-                "%.1f ms waiting for it)\n",
-                frames->frames(), out.path("frames").c_str(), frames->mean_render_ms(), frames->mean_readback_ms(),
-                frames->mean_encode_ms(), frames->mean_wait_ms());
+  if (frame_count > 0) {
+    std::printf("  %ld frames in %s, timings in %s; medians a frame: %.1f ms simulation, %.2f ms particles to GL, "
+                "%.2f ms render, %.2f ms read-back, %.1f ms PNG encode (on the workers)\n",
+                frame_count, out.path("frames").c_str(), out.path("frames.csv").c_str(), fm.sim_ms, fm.attributes_ms,
+                fm.render_ms, fm.readback_ms, fm.encode_ms);
+    std::printf("  particles to GL: %s\n", sharing.c_str());
+  }
   if (!video_line.empty()) std::printf("  %s\n", video_line.c_str());
   return kExitOk;
 }

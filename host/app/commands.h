@@ -32,6 +32,7 @@ struct PreparedRun {
   std::string backend_name;
   std::string backend_note;
   uint32_t boundary_count = 0;
+  int cuda_device = -1;  // the CUDA backend's device, -1 on the CPU
   std::unique_ptr<Simulation> sim;
 };
 PreparedRun prepare_run(const SceneOptions& o);
@@ -43,10 +44,10 @@ struct RunOptions {
   bool quiet = false;
   // Frames (DIR/frames/frame_NNNNN.png), where the build has the renderer.
   bool frames = true;            // --no-frames: false
-  double fps = 30.0;             // frames per simulated second; frame k at t = k / fps
+  double fps = -1.0;             // frames per simulated second; frame k at t = k / fps; < 0: render.fps
   int width = 1280;
   int height = 720;
-  double speed_max = -1.0;       // top of the colour map in m/s; < 0: sqrt(2 |g| container height)
+  double speed_max = -1.0;       // top of the colour map in m/s; < 0: render.speed_max, else sqrt(2 |g| H)
 };
 
 struct CompareOptions {
@@ -58,6 +59,14 @@ struct BenchOptions {
   SceneOptions scene;
   int warmup = 5;
   std::string csv_path;          // empty: out/bench/<scene name>-<backend>.csv
+  // --render: after the timed steps, `frames` frames of the last state through the whole frame
+  // path (particles to GL, draw, read-back, PNG on the workers) into frames_dir.
+  bool render = false;
+  bool render_only = false;      // no steps at all: the initial state
+  int frames = 30;
+  int width = 1920;
+  int height = 1080;
+  std::string frames_dir;        // empty: out/bench/<scene name>-frames
 };
 
 int run_command(const RunOptions& o);

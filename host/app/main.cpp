@@ -32,11 +32,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "output folder (default out/<scene name>)");
   run_cmd->add_option("--vtk-every", run.vtk_every, "write particles as VTK every K steps (0 = never)")->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress line");
-  run_cmd->add_option("--fps", run.fps, "frames per simulated second (DIR/frames/frame_NNNNN.png)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  run_cmd->add_option("--fps", run.fps, "frames per simulated second (DIR/frames/frame_NNNNN.png; default the scene's render.fps, 30)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_option("--width", run.width, "frame width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   run_cmd->add_option("--height", run.height, "frame height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
-  run_cmd->add_option("--speed-max", run.speed_max, "speed at the top of the colour map, m/s (default sqrt(2 g H))")
+  run_cmd->add_option("--speed-max", run.speed_max, "speed at the top of the colour map, m/s (default the scene's render.speed_max, else sqrt(2 g H))")
       ->check(CLI::PositiveNumber);
   bool no_frames = false;
   run_cmd->add_flag("--no-frames", no_frames, "write no frames (DIR/frames/)");
@@ -54,6 +54,15 @@ int main(int argc, char** argv) {
   add_scene_options(bench_cmd, bench.scene);
   bench_cmd->add_option("--warmup", bench.warmup, "steps run before timing")->check(CLI::NonNegativeNumber)->capture_default_str();
   bench_cmd->add_option("--csv", bench.csv_path, "CSV file (default out/bench/<scene>-<backend>.csv)");
+  bench_cmd->add_flag("--render", bench.render, "also time the frame path: --frames frames of the last state "
+                                                "(particles to GL, draw, read-back, PNG)");
+  auto* render_only = bench_cmd->add_flag("--render-only", bench.render_only,
+                                          "time only the frame path, on the initial state (no steps)");
+  bench_cmd->add_option("--frames", bench.frames, "frames timed with --render")->check(CLI::PositiveNumber)->capture_default_str();
+  bench_cmd->add_option("--width", bench.width, "frame width with --render")->check(CLI::Range(1, 8192))->capture_default_str();
+  bench_cmd->add_option("--height", bench.height, "frame height with --render")->check(CLI::Range(1, 8192))->capture_default_str();
+  bench_cmd->add_option("--frames-dir", bench.frames_dir, "where --render writes its PNGs (default out/bench/<scene>-frames)");
+  (void)render_only;
 
   app.add_subcommand("info", "print the build's features and the devices found");
 

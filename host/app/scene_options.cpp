@@ -30,6 +30,7 @@ PreparedRun prepare_run(const SceneOptions& o) {
   r.backend_name = choice.backend->name();
   r.backend_note = choice.note;
   r.boundary_count = choice.backend->boundary_count();
+  r.cuda_device = choice.cuda_device;
   r.sim = std::make_unique<Simulation>(r.scene, std::move(choice.backend));
   return r;
 }

@@ -40,9 +40,11 @@ BackendChoice make_backend(const std::string& which, const Scene& scene, const I
   }
 #if defined(DFPBF_HAVE_CUDA)
   try {
+    constexpr int device = 0;
     auto b = make_cuda_backend(make_engine_config(scene), to_vec3s(initial.fluid_positions),
-                               to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions), 0);
-    return {std::move(b), which == "cuda" ? "cuda backend, as asked" : "cuda backend (auto: a usable GPU was found)"};
+                               to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions), device);
+    return {std::move(b), which == "cuda" ? "cuda backend, as asked" : "cuda backend (auto: a usable GPU was found)",
+            device};
   } catch (const std::runtime_error& e) {
     if (which == "cuda") throw BackendError(e.what());
     return {make_cpu(scene, initial), std::string("cpu backend (auto: the GPU could not take the run: ") + e.what() + ")"};

@@ -19,6 +19,7 @@ class BackendError : public std::runtime_error {
 struct BackendChoice {
   std::unique_ptr<Backend> backend;
   std::string note;  // why this one was taken, for the run's first lines
+  int cuda_device = -1;  // the CUDA device it runs on; -1 for the CPU (the renderer matches it)
 };
 
 // Throws BackendError naming what is missing when the asked-for backend cannot run.

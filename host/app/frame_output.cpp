@@ -1,0 +1,161 @@
+#include "app/frame_output.h"
+
+#if defined(DFPBF_HAVE_RENDER)
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace dfpbf::app {
+
+namespace {
+
+double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+render::Float3 to_float3(const glm::dvec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+}  // namespace
+
+FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, const InitialState& initial) {
+  renderer_ = std::make_unique<render::FrameRenderer>(settings.width, settings.height, settings.cuda_device);
+  try_sharing_ = settings.cuda_device >= 0;
+  const RenderSettings& look = scene.render;
+  fps_ = settings.fps > 0 ? settings.fps : look.fps;
+  box_.min = to_float3(scene.container.min);
+  box_.max = to_float3(scene.container.max);
+  radius_ = static_cast<float>(scene.particle_radius);
+  if (look.camera) {
+    const RenderCamera& c = *look.camera;
+    renderer_->set_camera(render::camera_looking_at(to_float3(c.position), to_float3(c.look_at), to_float3(c.up),
+                                                    static_cast<float>(c.fov_deg), box_));
+  }
+  // Automatic top of the colour map: the speed of a fall through the container's height.
+  const double g = std::sqrt(scene.gravity.x * scene.gravity.x + scene.gravity.y * scene.gravity.y +
+                             scene.gravity.z * scene.gravity.z);
+  const double height = scene.container.max.z - scene.container.min.z;
+  const double automatic = std::sqrt(2.0 * std::max(g, 1e-3) * std::max(height, 1e-3));
+  speed_min_ = static_cast<float>(look.speed_min);
+  speed_max_ = static_cast<float>(settings.speed_max > 0 ? settings.speed_max : look.speed_max.value_or(automatic));
+  if (!(speed_max_ > speed_min_)) speed_max_ = speed_min_ + 1e-3f;  // --speed-max below render.speed_min
+  renderer_->set_speed_min(speed_min_);
+  if (look.show_boundary) {
+    std::vector<render::Float3> body(initial.boundary_positions.size());
+    for (std::size_t i = 0; i < body.size(); ++i) body[i] = to_float3(initial.boundary_positions[i]);
+    renderer_->set_body_particles(body, radius_ * 0.5f);  // smaller, so that the fluid shows between them
+  }
+}
+
+FrameOutput::~FrameOutput() {
+  try {
+    finish();
+  } catch (...) {
+  }
+}
+
+std::string FrameOutput::sharing_note() const {
+  if (!try_sharing_) return "uploaded from the host (CPU backend)";
+  return "CUDA-GL sharing " + renderer_->cuda_sharing_note();
+}
+
+void FrameOutput::open(const std::string& frames_dir) {
+  dir_ = frames_dir;
+  std::filesystem::create_directories(dir_);
+  const int workers = render::PngQueue::default_workers();
+  queue_ = std::make_unique<render::PngQueue>(static_cast<std::size_t>(workers + 2), workers);
+}
+
+void FrameOutput::fill_buffer(Backend& b) {
+  const std::size_t n = b.fluid_count();
+  if (try_sharing_) {
+    shared_ = renderer_->write_particles_from_cuda(n, [&](void* p) { return b.write_render_attributes(p, n); });
+    if (shared_) return;
+    try_sharing_ = false;  // it said why (sharing_note); upload from now on
+  }
+  shared_ = false;
+  b.download(x_, v_, id_);
+  positions_.resize(x_.size());
+  speed_.resize(x_.size());
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    positions_[i] = {x_[i].x, x_[i].y, x_[i].z};
+    speed_[i] = std::sqrt(v_[i].x * v_[i].x + v_[i].y * v_[i].y + v_[i].z * v_[i].z);
+  }
+  renderer_->upload_particles(positions_, speed_);
+}
+
+void FrameOutput::catch_up(Backend& b, double t, long step) {
+  if (static_cast<double>(next_) > t * fps_ + 1e-6) return;
+  Pending p;
+  p.first_row = timings_.size();
+  while (static_cast<double>(next_) <= t * fps_ + 1e-6) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05ld.png", next_);
+    p.names.push_back(dir_ + "/" + name);
+    FrameTiming row;
+    row.frame = next_;
+    row.time = t;
+    row.step = step;
+    row.drawn = p.names.size() == 1;
+    timings_.push_back(row);
+    ++next_;
+  }
+  FrameTiming& row = timings_[p.first_row];
+  row.sim_ms = sim_ms_since_frame_;
+  sim_ms_since_frame_ = 0.0;
+
+  const auto t0 = clock::now();
+  fill_buffer(b);
+  const auto t1 = clock::now();
+  renderer_->set_time(t);
+  renderer_->draw_buffered(b.fluid_count(), box_, radius_, speed_max_);
+  const auto t2 = clock::now();
+  if (!renderer_->start_read_back()) {  // both buffers busy: cannot happen, collect_one() keeps one free
+    collect_one();
+    renderer_->start_read_back();
+  }
+  const auto t3 = clock::now();
+  row.attributes_ms = ms_between(t0, t1);
+  row.render_ms = ms_between(t1, t2);  // the draw's submission; the GPU time replaces it at collection
+  row.readback_ms = ms_between(t2, t3);
+  p.drawn_at = t1;
+  pending_.push_back(std::move(p));
+  // Two in rotation: collect the previous frame now that this one is on its way.
+  while (renderer_->pending_read_backs() >= render::FrameRenderer::kReadBackSlots) collect_one();
+}
+
+void FrameOutput::collect_one() {
+  if (pending_.empty()) return;
+  const auto t0 = clock::now();
+  auto rgba = std::make_shared<std::vector<uint8_t>>();
+  double gpu_ms = std::nan("");
+  if (!renderer_->collect_read_back(*rgba, &gpu_ms)) return;
+  Pending p = std::move(pending_.front());
+  pending_.pop_front();
+  FrameTiming& row = timings_[p.first_row];
+  const auto t1 = clock::now();
+  row.readback_ms += ms_between(t0, t1);
+  // The GPU's own time of the draw, where the driver's timer query gives a believable one (Mesa's
+  // llvmpipe has been seen to give a first result of hours): no longer than draw to collection.
+  if (std::isfinite(gpu_ms) && gpu_ms >= 0.0 && gpu_ms <= ms_between(p.drawn_at, t1)) row.render_ms = gpu_ms;
+  for (std::size_t i = 0; i < p.names.size(); ++i)
+    queue_->push(std::move(p.names[i]), rgba, renderer_->width(), renderer_->height(), true,
+                 static_cast<long>(p.first_row + i));
+}
+
+void FrameOutput::finish() {
+  if (!queue_ || finished_) return;
+  while (!pending_.empty()) collect_one();
+  finished_ = true;
+  queue_->finish();
+  written_ = queue_->written();
+  for (const render::PngQueue::EncodeTime& e : queue_->encode_times())
+    if (e.tag >= 0 && static_cast<std::size_t>(e.tag) < timings_.size()) timings_[e.tag].encode_ms = e.ms;
+}
+
+}  // namespace dfpbf::app
+
+#endif  // DFPBF_HAVE_RENDER
