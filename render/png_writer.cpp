@@ -11,8 +11,26 @@
 
 namespace dfpbf::render {
 
+namespace {
+
+// stb's defaults try all five PNG filters on every row and compress at level 8; one filter (Sub)
+// at level 4 encoded a 1920x1080 frame in 97 ms instead of 235 ms, 3 % larger (2-core
+// development machine, bench/RESULTS.md). stb keeps these settings in globals: they are set
+// once, before any worker encodes (a function-local static is initialised exactly once).
+void configure_stb_once() {
+  static const bool configured = [] {
+    stbi_write_force_png_filter = 1;
+    stbi_write_png_compression_level = 4;
+    return true;
+  }();
+  (void)configured;
+}
+
+}  // namespace
+
 void write_png_rgba(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
                     bool bottom_up) {
+  configure_stb_once();
   const std::size_t row = static_cast<std::size_t>(width) * 4;
   if (width <= 0 || height <= 0 || rgba.size() != row * static_cast<std::size_t>(height))
     throw RenderError("write_png_rgba: " + path + ": pixel buffer does not match " + std::to_string(width) + "x" +
