@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # On the GPU machine: unpack the carried packages, build with CUDA, run the whole test suite
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
-# the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale
-#   (default: all but scale, which times 250k, 1M, 4M and 10M)
+# the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
+# table last; logs go to $OUT.
+#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale render
+#   (default: build test compare sanitize bench scale1m; scale times 250k, 1M, 4M and 10M;
+#   render builds if needed, then checks the EGL device and CUDA-GL sharing (the RenderInterop
+#   tests, compute-sanitizer on a CUDA run with frames) and runs tools/bench-render.sh into
+#   $OUT/render: tools/gpu-check.sh render)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -23,7 +27,7 @@ BIN=$BUILD/dfpbf
 export PATH="$PWD/.deps/root/usr/bin:$PATH"
 export PYTHONPATH="$PWD/.deps/root/usr/lib/python3/dist-packages${PYTHONPATH:+:$PYTHONPATH}"
 
-if has build; then
+build_stage() {
   mkdir -p .deps/root
   for f in .deps/debs/*.deb; do dpkg -x "$f" .deps/root; done
   # The GL/EGL loader libraries the NVIDIA EGL driver needs (../shared/GPU-MACHINE.md).
@@ -41,7 +45,8 @@ if has build; then
   fi
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | sed 's/^/gpu: /'
   $BIN info | tee "$OUT/info.log"
-fi
+}
+if has build || { has render && [ ! -x $BIN ]; }; then build_stage; fi
 
 if has test; then
   # Eight test processes with 2 OpenMP threads each: with 16 threads each, the CPU tests spin
@@ -113,6 +118,39 @@ if [ ${#radii[@]} -gt 0 ]; then
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
       note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
   done
+fi
+
+if has render; then
+  # The GL runtime libraries, where the build stage did not unpack them in this run.
+  if ls .gl/*.deb >/dev/null 2>&1 && ! ldconfig -p | grep -q libEGL.so.1; then
+    for f in .gl/*.deb; do dpkg -x "$f" /; done
+    ldconfig
+  fi
+  $BIN info >"$OUT/render-info.log" 2>&1
+  note "render: $(grep -E '^renderer:' "$OUT/render-info.log")"
+  note "render device: $(grep -E 'render device:' "$OUT/render-info.log" | sed 's/^ *render device: //')"
+  note "$(grep -E 'CUDA-GL sharing:' "$OUT/render-info.log" | sed 's/^ *//')"
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='RenderInterop*:Render*:Overlay*:SceneRender*:VideoCli*:PngQueue*' >"$OUT/render-tests.log" 2>&1)
+  note "render tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/render-tests.log" | tr '\n' ' ')"
+  grep -E '^\[  (FAILED|SKIPPED) +\] [A-Za-z]' "$OUT/render-tests.log" | sed 's/^/   /' | head -10
+  cat > "$OUT/render-tiny.json" <<'JSON'
+{"name": "render-tiny", "particle_radius": 0.025, "container": {"min": [0,0,0], "max": [0.6,0.3,0.4]},
+ "fluid_blocks": [{"min": [0,0,0], "max": [0.25,0.3,0.3]}],
+ "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
+   "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
+   "max_velocity_iterations": 100, "epsilon": "default", "kernel": "cubic", "viscosity": 1e-3,
+   "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2},
+ "time": {"mode": "fixed", "dt": 0.005, "steps": 8}, "render": {"fps": 200}}
+JSON
+  compute-sanitizer --tool memcheck --error-exitcode 9 $BIN run "$OUT/render-tiny.json" --backend cuda --quiet \
+    --width 320 --height 180 --out "$OUT/render-san" >"$OUT/render-sanitizer.log" 2>&1
+  note "compute-sanitizer memcheck, CUDA run with frames (CUDA-GL sharing): exit $? ($(grep -E 'ERROR SUMMARY' "$OUT/render-sanitizer.log" | head -1); $(grep -E 'particles to GL' "$OUT/render-sanitizer.log" | sed 's/^ *//'))"
+  if OUT="$OUT/render" tools/bench-render.sh --build $BUILD --backend cuda >"$OUT/bench-render.log" 2>&1; then
+    note "bench-render (1920x1080, $OUT/render/bench-render.csv):"
+    while IFS= read -r line; do note "  $line"; done < <(column -s, -t <"$OUT/render/bench-render.csv" 2>/dev/null || cat "$OUT/render/bench-render.csv")
+  else
+    note "bench-render: FAILED ($(tail -3 "$OUT/bench-render.log" | tr '\n' ' '))"
+  fi
 fi
 
 echo
