@@ -29,6 +29,7 @@ FramePathTiming time_frame_path(const BenchOptions& o, PreparedRun& prepared) {
   }
   FrameOutput out(fs, prepared.scene, prepared.initial);
   out.open(result.frames_dir);
+  out.hold_overlay_time(prepared.sim->time());
   Backend& b = prepared.sim->backend();
   const long step = prepared.sim->steps_done();
   using clock = std::chrono::steady_clock;

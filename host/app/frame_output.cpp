@@ -110,7 +110,7 @@ void FrameOutput::catch_up(Backend& b, double t, long step) {
   const auto t0 = clock::now();
   fill_buffer(b);
   const auto t1 = clock::now();
-  renderer_->set_time(t);
+  renderer_->set_time(held_time_ >= 0.0 ? held_time_ : t);
   renderer_->draw_buffered(b.fluid_count(), box_, radius_, speed_max_);
   const auto t2 = clock::now();
   if (!renderer_->start_read_back()) {  // both buffers busy: cannot happen, collect_one() keeps one free

@@ -54,6 +54,9 @@ class FrameOutput {
   void open(const std::string& frames_dir);
   // The wall time of a step, counted towards the next frame drawn.
   void add_simulation_ms(double ms) { sim_ms_since_frame_ += ms; }
+  // The overlay shows t_s on every frame instead of each frame's own time (bench frames, which
+  // all show one state); a negative value undoes it.
+  void hold_overlay_time(double t_s) { held_time_ = t_s; }
   // Renders every frame whose time is at or before t (the backend's state after step `step`).
   void catch_up(Backend& b, double t, long step);
   // Collects every frame still in the read-back buffers and writes every queued PNG.
@@ -90,6 +93,7 @@ class FrameOutput {
   std::string dir_;
   long next_ = 0, written_ = 0;
   double sim_ms_since_frame_ = 0.0;
+  double held_time_ = -1.0;
   bool finished_ = false;
 };
 
