@@ -70,7 +70,8 @@ target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
   # The CUDA backend is part of the engine library: it uses the engine's host-side grid set-up,
   # and the engine's factory creates it.
-  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu)
+  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
+                                    cuda/render_attributes.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)
@@ -83,7 +84,8 @@ endif()
 add_library(dfpbf_io STATIC
   host/io/metrics_writer.cpp
   host/io/vtk_writer.cpp
-  host/io/output_dir.cpp)
+  host/io/output_dir.cpp
+  host/io/frame_timings.cpp)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
 
 # The headless renderer (optional: DFPBF_RENDER, see render/CMakeLists.txt).
@@ -98,6 +100,8 @@ add_executable(dfpbf
   host/app/comparison.cpp
   host/app/progress.cpp
   host/app/video.cpp
+  host/app/frame_output.cpp
+  host/app/bench_frame_path.cpp
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})

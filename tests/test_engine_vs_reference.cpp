@@ -235,7 +235,9 @@ TEST(EngineWarmStart, MatchesReference) {
       for (std::size_t i = 0; i < n; ++i) released += ref.lambdas()[i] > 0.0;  // only a give-back is positive
       ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
     }
-    if (step == 1) EXPECT_GT(released, 0) << "some carried pushes should be given back";
+    if (step == 1) {
+      EXPECT_GT(released, 0) << "some carried pushes should be given back";
+    }
     // The next step's start: every particle moved a little, as a new prediction would.
     for (Vec3& p : eng->predicted_positions()) p = p + Vec3{shift(rng), shift(rng), shift(rng)};
     std::vector<glm::dvec3> moved(n);
