@@ -49,12 +49,13 @@ endif()
 add_library(dfpbf_scene STATIC
   host/scene/scene.cpp
   host/scene/scene_loader.cpp
-  host/scene/sampling.cpp)
+  host/scene/sampling.cpp
+  host/scene/wind_settings.cpp)
 target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
 target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)
 
 # The independent double-precision reference.
-add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp)
+add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp host/reference/reference_wind.cpp)
 target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 
 # The engine: per-particle physics in cuda/ (inline __host__ __device__), the OpenMP backend
@@ -64,13 +65,15 @@ add_library(dfpbf_engine STATIC
   host/engine/counting_sort_grid_cpu.cpp
   host/engine/lattice_volume.cpp
   host/engine/simulation.cpp
+  host/engine/wind_schedule.cpp
   host/engine/backend_factory.cpp)
 target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
   # The CUDA backend is part of the engine library: it uses the engine's host-side grid set-up,
   # and the engine's factory creates it.
-  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu)
+  target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
+                     cuda/wind_field.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)

@@ -15,6 +15,7 @@
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
 #include "cuda/physics/time_integration.cuh"
+#include "cuda/wind_kernel.cuh"
 #include "engine/counting_sort_grid_cpu.h"
 
 #include <cub/device/device_scan.cuh>
@@ -346,6 +347,11 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_LAUNCHED("viscosity_kernel");
     add_scaled_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), delta_.data(), n_, 1.0f);
     DFPBF_CUDA_LAUNCHED("add_scaled_kernel");
+  }
+
+  // The wind (Algorithm A3) at x*, with the densities of the last density iteration.
+  void apply_wind(const WindStep& wind) override {
+    launch_wind_kernel(v_.data(), xp_.data(), density_.data(), n_, wind, stream_);
   }
 
   double velocity_iteration(float dt, float omega) override {

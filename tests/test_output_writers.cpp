@@ -89,6 +89,7 @@ StepReport sample_report(long step) {
   r.velocity_max = 2.718281828459045;
   for (int i = 0; i < kPhaseCount; ++i) r.ms[i] = 0.01 * (i + 1) + 1e-9 * static_cast<double>(step);
   r.ms_total = 123.456789012345;
+  r.wind = step % 3 == 0;
   return r;
 }
 
@@ -116,8 +117,9 @@ TEST_F(OutputMetrics, HeaderHasAllColumnsInOrder) {
                                    "velocity_iterations", "density_error_mean", "density_max",
                                    "divergence_error", "velocity_max", "ms_total"};
   for (int i = 0; i < kPhaseCount; ++i) want.push_back(std::string("ms_") + phase_name(static_cast<Phase>(i)));
-  EXPECT_EQ(MetricsWriter::columns(), want);
   EXPECT_EQ(want.back(), "ms_finish");
+  want.push_back("wind");
+  EXPECT_EQ(MetricsWriter::columns(), want);
 
   {
     MetricsWriter w(p("metrics.csv"));
@@ -157,6 +159,7 @@ TEST_F(OutputMetrics, RowsParseBackExactlyIncludingNan) {
     expect_double(f[8], r.velocity_max, "velocity_max");
     expect_double(f[9], r.ms_total, "ms_total");
     for (int k = 0; k < kPhaseCount; ++k) expect_double(f[10 + k], r.ms[k], cols[10 + k]);
+    EXPECT_EQ(f[10 + kPhaseCount], r.wind ? "1" : "0");
   }
 }
 

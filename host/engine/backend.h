@@ -6,6 +6,7 @@
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/sph_kernel.cuh"
+#include "cuda/physics/wind_field.cuh"
 #include "engine/step_report.h"
 
 #include <array>
@@ -70,6 +71,9 @@ class Backend {
   virtual void update_velocities(float dt) = 0;
   // Step 6.
   virtual void apply_viscosity(float dt, float nu) = 0;
+  // Step 7, the wind (Algorithm A3 lines 4-8): v += Delta v_wind at x*, with the densities of the
+  // last density iteration.
+  virtual void apply_wind(const WindStep& wind) = 0;
   // Step 8, one iteration (8.1-8.5); returns err^v.
   virtual double velocity_iteration(float dt, float omega) = 0;
   // Step 9 and the checks.

@@ -199,6 +199,15 @@ void CpuBackend::apply_viscosity(float dt, float nu) {
   apply_delta(v_, 1.0f);
 }
 
+void CpuBackend::apply_wind(const WindStep& wind) {
+  const long n = static_cast<long>(v_.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    v_[k] += wind_velocity_change(xp_[k], density_[k], wind);
+  }
+}
+
 double CpuBackend::velocity_iteration(float dt, float omega) {
   const Neighbourhood nb = neighbourhood();
   const std::size_t n = xp_.size();

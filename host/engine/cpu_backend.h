@@ -26,6 +26,7 @@ class CpuBackend final : public Backend {
   DensityIterationResult density_iteration(float omega) override;
   void update_velocities(float dt) override;
   void apply_viscosity(float dt, float nu) override;
+  void apply_wind(const WindStep& wind) override;
   double velocity_iteration(float dt, float omega) override;
   FinishResult finish_step() override;
   double max_speed() override;

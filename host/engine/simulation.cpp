@@ -44,7 +44,7 @@ EngineConfig make_engine_config(const Scene& scene) {
 }
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<Backend> backend)
-    : scene_(scene), backend_(std::move(backend)) {
+    : scene_(scene), backend_(std::move(backend)), wind_(scene) {
   velocity_max_ = backend_->max_speed();
 }
 
@@ -126,7 +126,13 @@ StepReport Simulation::step() {
   if (s.viscosity > 0.0) b.apply_viscosity(dt, static_cast<float>(s.viscosity));
   b.phase_end(Phase::viscosity);
 
-  // Line 10 (wind) comes with the wind field.
+  // Line 10: the wind (Algorithm A3), inside its pulse windows only; a scene without wind never
+  // calls the backend here, so its run is the same as before the wind existed.
+  b.phase_begin(Phase::wind);
+  const std::optional<WindStep> wind = wind_.at(step_, time_, r.dt);
+  if (wind) b.apply_wind(*wind);
+  b.phase_end(Phase::wind);
+  r.wind = wind.has_value();
 
   // Line 11: the divergence-free solver, Algorithm A2.
   b.phase_begin(Phase::divergence);

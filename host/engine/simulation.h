@@ -4,6 +4,7 @@
 
 #include "engine/backend.h"
 #include "engine/step_report.h"
+#include "engine/wind_schedule.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
 
@@ -43,6 +44,7 @@ class Simulation {
 
   Scene scene_;
   std::unique_ptr<Backend> backend_;
+  WindSchedule wind_;
   double time_ = 0.0;
   long step_ = 0;
   double velocity_max_ = 0.0;

@@ -14,6 +14,7 @@ enum class Phase : int {
   density,       // the constant-density solver (Algorithm A1)
   velocity,      // v = (x* - x)/dt (A4 line 8)
   viscosity,     // artificial viscosity, eq. (6)
+  wind,          // the stochastic wind field, Algorithm A3 (A4 line 10); ~0 outside its pulses
   divergence,    // the divergence-free solver (Algorithm A2)
   finish,        // x = x*, velocity maximum, NaN and escape checks
   count
@@ -28,6 +29,7 @@ inline const char* phase_name(Phase p) {
     case Phase::density: return "density";
     case Phase::velocity: return "velocity";
     case Phase::viscosity: return "viscosity";
+    case Phase::wind: return "wind";
     case Phase::divergence: return "divergence";
     case Phase::finish: return "finish";
     default: return "?";
@@ -44,6 +46,7 @@ struct StepReport {
   double density_max = 0.0;      // largest rho_i / rho0 in the last density iteration
   double divergence_error = std::nan("");  // last velocity-solver error; NaN for PBF/RPBF
   double velocity_max = 0.0;     // m/s, after the step
+  bool wind = false;             // the wind blew in this step (a pulse window, docs/physics.md)
   std::array<double, kPhaseCount> ms{};  // wall time of each phase
   double ms_total = 0.0;
 };

@@ -39,6 +39,7 @@ std::vector<std::string> MetricsWriter::columns() {
                                 "velocity_max",
                                 "ms_total"};
   for (int p = 0; p < kPhaseCount; ++p) c.push_back(std::string("ms_") + phase_name(static_cast<Phase>(p)));
+  c.push_back("wind");  // 1 where the wind blew in the step, else 0
   return c;
 }
 
@@ -87,6 +88,7 @@ void MetricsWriter::write(const StepReport& r) {
   add(r.velocity_max);
   add(r.ms_total);
   for (double ms : r.ms) add(ms);
+  row += r.wind ? ",1" : ",0";
   row += '\n';
   check_io(std::fputs(row.c_str(), file_) >= 0, "write");
   if (++rows_ % kFlushEvery == 0) check_io(std::fflush(file_) == 0, "flush");

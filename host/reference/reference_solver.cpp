@@ -164,7 +164,8 @@ ReferenceSolver::ReferenceSolver(const Scene& scene, const InitialState& initial
       dt_(scene.time.dt),
       x_(initial.fluid_positions),
       v_(initial.fluid_velocities),
-      xb_(initial.boundary_positions) {
+      xb_(initial.boundary_positions),
+      wind_pulses_(scene.wind) {
   if (!(scene.particle_radius > 0.0)) {
     throw std::runtime_error("reference solver: particle_radius must be positive");
   }
@@ -424,6 +425,17 @@ void ReferenceSolver::apply_viscosity() {
   }
 }
 
+// Step 7, the wind (Algorithm A3 lines 4-8): v_i += Delta v_wind at x*_i (reference_wind.h),
+// with rho_i from the last density iteration.
+void ReferenceSolver::apply_wind(uint32_t seed) {
+  for (std::size_t i = 0; i < xp_.size(); ++i) {
+    if (!(rho_[i] > 0.0)) {
+      throw std::logic_error("reference solver: apply_wind needs the densities of a density iteration");
+    }
+    v_[i] += wind_velocity_change(scene_.wind, scene_.rest_density, xp_[i], rho_[i], seed);
+  }
+}
+
 // Step 8.1-8.5: one iteration of the divergence-free solver (Algorithm A2).
 double ReferenceSolver::velocity_iteration() {
   const std::size_t n = xp_.size();
@@ -520,7 +532,11 @@ ReferenceStepReport ReferenceSolver::step() {
   update_velocities();
   apply_viscosity();
 
-  // 7. Wind: not part of the contract yet.
+  // 7. Wind, inside its pulse windows (Algorithm A3's counters advance every step).
+  if (scene_.wind.enabled) {
+    const PulseCounter::Blow blow = wind_pulses_.step(time_, dt_);
+    if (blow.on) apply_wind(blow.seed);
+  }
 
   // 8. Divergence solver, DFPBF/rDFPBF only, same loop rule with eta_v.
   if (uses_divergence_solver(sv.method)) {

@@ -3,6 +3,7 @@
 // scene description, and is the oracle both backends are compared with. Slow on purpose.
 #pragma once
 
+#include "reference/reference_wind.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
 
@@ -38,6 +39,7 @@ class ReferenceSolver {
   double density_iteration();             // step 4.1-4.6 once; returns err_k
   void update_velocities();               // step 5
   void apply_viscosity();                 // step 6
+  void apply_wind(uint32_t seed);         // step 7 with noise seed s, whatever the pulse
   double velocity_iteration();            // step 8.1-8.5 once; returns err^v_k
 
   std::vector<glm::dvec3>& positions() { return x_; }
@@ -72,6 +74,7 @@ class ReferenceSolver {
   std::vector<glm::dvec3> x_, xp_, v_, xb_;
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
   std::vector<std::vector<int>> nf_, nb_;
+  PulseCounter wind_pulses_;
 };
 
 }  // namespace dfpbf::reference

@@ -2,6 +2,8 @@
 // (docs/scenes.md). It is the only thing the engine and the independent CPU reference share.
 #pragma once
 
+#include "scene/wind_settings.h"
+
 #include <glm/vec3.hpp>
 
 #include <string>
@@ -86,6 +88,7 @@ struct Scene {
   // Keep predicted positions one radius inside the container after each density iteration.
   bool clamp_to_container = true;
   std::vector<FluidBlock> fluid_blocks;
+  WindSettings wind;                // off unless the scene has a wind section
   SolverSettings solver;
   TimeSettings time;
   OutputSettings output;
