@@ -137,7 +137,7 @@ TEST(Cli, BenchPrintsPhasesAndWritesCsv) {
   write(t / "tiny.json", tiny_scene());
   const Result r = run_dfpbf("bench " + t / "tiny.json" + " --backend cpu --steps 4 --warmup 1 --csv " + t / "b.csv");
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* phase : {"grid", "alpha", "density", "viscosity", "divergence", "total"})
+  for (const char* phase : {"grid", "alpha", "density", "viscosity", "wind", "divergence", "total"})
     EXPECT_NE(r.output.find(phase), std::string::npos) << phase;
   const std::string csv = read_file(t / "b.csv");
   EXPECT_NE(csv.find("density_per_iteration"), std::string::npos);

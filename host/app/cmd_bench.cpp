@@ -37,6 +37,7 @@ int bench_command(const BenchOptions& o) {
   std::printf("dfpbf bench: scene '%s', %zu fluid + %u boundary particles, method %s, backend %s\n",
               scene.name.c_str(), initial.fluid_positions.size(), boundary_count, to_string(scene.solver.method),
               backend_name.c_str());
+  std::printf("  %s\n", describe_wind(scene.wind).c_str());
   std::printf("  %d warm-up steps, then %ld timed steps\n", o.warmup, steps);
   std::fflush(stdout);
   try {

@@ -252,13 +252,14 @@ int run_command(const RunOptions& o) {
               to_string(scene.solver.method), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
   std::printf("  backend: %s\n  %s\n  output: %s\n  %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str(),
               frames_note.c_str());
+  std::printf("  %s\n", describe_wind(scene.wind).c_str());
   std::fflush(stdout);
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, on_sigint);
   ProgressLine progress(!o.quiet, sim.planned_steps(), scene.time.duration);
   double ms_sum = 0.0;
-  long density_it = 0, velocity_it = 0;
+  long density_it = 0, velocity_it = 0, windy_steps = 0;
   try {
     if (vtk_every > 0) write_particles_vtk(sim.backend(), out.vtk_path(0));
 #if defined(DFPBF_HAVE_RENDER)
@@ -280,6 +281,7 @@ int run_command(const RunOptions& o) {
       ms_sum += r.ms_total;
       density_it += r.density_iterations;
       velocity_it += r.velocity_iterations;
+      windy_steps += r.wind ? 1 : 0;
       if (vtk_every > 0 && r.step % vtk_every == 0) write_particles_vtk(sim.backend(), out.vtk_path(r.step));
 #if defined(DFPBF_HAVE_RENDER)
       if (frames) frames->catch_up(sim.backend(), sim.time());
@@ -331,6 +333,11 @@ int run_command(const RunOptions& o) {
       {"mean_png_ms", frames ? frames->mean_encode_ms() : 0.0},
       {"mean_encode_wait_ms", frames ? frames->mean_wait_ms() : 0.0},
       {"video", video_made ? nlohmann::json("video.mp4") : nlohmann::json(nullptr)},
+      // The seed actually used, so that a run seeded from the clock can be repeated.
+      {"wind", {{"enabled", scene.wind.enabled},
+                {"seed", scene.wind.seed},
+                {"seed_from_clock", scene.wind.seed_from_clock},
+                {"steps_with_wind", windy_steps}}},
       {"complete", true}};
   out.write_summary(summary.dump(2) + "\n");
   std::printf("done: %ld steps, %.3f s simulated, %.2f ms a step, %.2f density + %.2f velocity iterations a step\n",

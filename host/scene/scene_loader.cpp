@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
@@ -70,6 +71,11 @@ const SchemaNode& schema() {
         object("container", {leaf("min"), leaf("max")}),
         object("boundary", {leaf("spacing"), leaf("volume_scale"), leaf("clamp")}),
         array_of("fluid_blocks", {leaf("min"), leaf("max"), leaf("velocity")}),
+        object("wind", {leaf("enabled"), leaf("velocity"), leaf("amplitude"), leaf("noise_scale"), leaf("seed"),
+                        leaf("noise_redraw"), leaf("beta"), leaf("air_density"), leaf("reference_height"),
+                        leaf("roughness_length"), leaf("bottom"),
+                        object("pulse", {leaf("period"), leaf("width"), leaf("a3_period"), leaf("a3_pulse_width")}),
+                        leaf("acts_on"), leaf("surface_density_ratio")}),
         object("solver", std::move(solver)),
         object("time", {leaf("mode"), leaf("dt"), leaf("cfl_factor"), leaf("dt_min"),
                         leaf("duration"), leaf("steps")}),
@@ -684,6 +690,97 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   if (auto v = rd.number(s, p, "scorr_dq", unit)) out.scorr_dq = *v;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The wind section (docs/scenes.md, "wind"). With the wind off only the keys present are
+// checked, so that --set wind.enabled=false turns the wind off in any scene, and creates a valid
+// section where there was none.
+
+// Milliseconds of the system clock, as the paper seeds its noise, kept to 31 bits so that the
+// seed reads back as a scene number (--set wind.seed=N repeats the run).
+uint32_t millisecond_clock_seed() {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::system_clock::now().time_since_epoch()).count();
+  return static_cast<uint32_t>(static_cast<unsigned long long>(ms) % 2147483648ull);
+}
+
+void read_wind_pulse(Reader& rd, const json& pj, WindPulse& out) {
+  const std::string p = "wind.pulse";
+  const bool seconds = Reader::member(pj, "period") || Reader::member(pj, "width");
+  const bool steps = Reader::member(pj, "a3_period") || Reader::member(pj, "a3_pulse_width");
+  if (seconds && steps) {
+    rd.fail_text(p, "expected either period and width (seconds) or a3_period and a3_pulse_width (Algorithm A3's "
+                    "steps), got both forms");
+  } else if (steps) {
+    const auto period = rd.integer(pj, p, "a3_period", 1, std::nullopt,
+                                   "an integer >= 1 (pulse widths in one period, Algorithm A3's period)");
+    const auto width = rd.integer(pj, p, "a3_pulse_width", 1, std::nullopt,
+                                  "an integer >= 1 (steps of wind in each period, Algorithm A3's pulse_width)");
+    if (period && width) out = WindPulse{WindPulseForm::steps, 0.0, 0.0, *period, *width};
+  } else if (seconds) {
+    const auto period = rd.number(pj, p, "period", positive());
+    const auto width = rd.number(pj, p, "width", positive());
+    if (period && width) {
+      if (*width > *period) {
+        rd.fail(p + ".width", "a positive number <= wind.pulse.period (" + fmt(*period) +
+                                  "): a pulse cannot be longer than its period",
+                pj.at("width"));
+      } else {
+        out = WindPulse{WindPulseForm::seconds, *period, *width, 0, 0};
+      }
+    }
+  } else {
+    rd.fail(p, "{\"period\": s, \"width\": s} or {\"a3_period\": n, \"a3_pulse_width\": steps}", pj);
+  }
+}
+
+// floor_z: the container's floor, the default bottom (nullopt when the container is broken).
+void read_wind(Reader& rd, const json& w, std::optional<double> floor_z, WindSettings& out) {
+  const std::string p = "wind";
+  if (auto v = rd.boolean(w, p, "enabled", true)) out.enabled = *v;
+  const bool on = out.enabled;
+  // Keys a blowing wind must name; with the wind off they may be left out.
+  const auto needed = [on](double off_value) { return on ? std::nullopt : std::optional<double>(off_value); };
+  if (auto v = rd.vec3(w, p, "velocity", on ? std::nullopt : std::optional<glm::dvec3>(glm::dvec3(0.0)))) {
+    out.velocity = *v;
+  }
+  if (auto v = rd.number(w, p, "amplitude", non_negative(), needed(0.0))) out.amplitude = *v;
+  if (auto v = rd.number(w, p, "beta", non_negative(), needed(1.0))) out.beta = *v;
+  if (auto v = rd.number(w, p, "noise_scale", positive(), 1.0)) out.noise_scale = *v;
+
+  const std::string seed_expect = "an integer from 0 to 2147483647, or \"time\" (the millisecond clock)";
+  if (const json* s = Reader::member(w, "seed")) {
+    if (s->is_string() && s->get<std::string>() == "time") {
+      out.seed = millisecond_clock_seed();
+      out.seed_from_clock = true;
+    } else if (auto v = rd.integer(w, p, "seed", 0, std::nullopt, seed_expect)) {
+      out.seed = static_cast<uint32_t>(*v);
+    }
+  } else if (on) {
+    rd.missing("wind.seed", seed_expect);
+  }
+
+  if (Reader::member(w, "noise_redraw")) {
+    if (auto v = rd.choice(w, p, "noise_redraw", names_of({"step", "pulse", "never"}))) {
+      out.noise_redraw = static_cast<WindNoiseRedraw>(*v);
+    }
+  }
+  if (auto v = rd.number(w, p, "air_density", positive(), 1.293)) out.air_density = *v;
+  if (auto v = rd.number(w, p, "reference_height", positive(), 10.0)) out.reference_height = *v;
+  if (auto v = rd.number(w, p, "roughness_length", positive(), 0.01)) out.roughness_length = *v;
+  const Rule any{"a number", [](double) { return true; }};
+  if (auto v = rd.number(w, p, "bottom", any, floor_z.value_or(0.0))) out.bottom = *v;
+  if (const json* pj = rd.section(w, p, "pulse", false,
+                                  "an object {\"period\": s, \"width\": s} or {\"a3_period\": n, "
+                                  "\"a3_pulse_width\": steps}")) {
+    read_wind_pulse(rd, *pj, out.pulse);
+  }
+  if (Reader::member(w, "acts_on")) {
+    if (auto v = rd.choice(w, p, "acts_on", names_of({"all", "surface"}))) out.acts_on = static_cast<WindTarget>(*v);
+  }
+  const Rule ratio{"a number in (0, 1]", [](double x) { return x > 0.0 && x <= 1.0; }};
+  if (auto v = rd.number(w, p, "surface_density_ratio", ratio, 0.9)) out.surface_density_ratio = *v;
+}
+
 void read_time(Reader& rd, const json& t, TimeSettings& out) {
   const std::string p = "time";
   if (auto v = rd.choice(t, p, "mode", names_of({"fixed", "cfl"}))) out.mode = static_cast<TimeStepMode>(*v);
@@ -836,6 +933,10 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
     }
   } else {
     rd.missing("fluid_blocks", blocks_expect);
+  }
+
+  if (const json* w = rd.section(root, "", "wind", false, "an object (docs/scenes.md, \"wind\")")) {
+    read_wind(rd, *w, container_ok ? std::optional<double>(scene.container.min.z) : std::nullopt, scene.wind);
   }
 
   std::vector<std::string> solver_keys(std::begin(kSolverKeys), std::end(kSolverKeys));
