@@ -6,7 +6,10 @@
 #include "reference/reference_solver.h"
 
 #if defined(DFPBF_HAVE_CUDA)
+#include "cuda/physics/perlin_noise.cuh"
 #include "engine/cuda_backend.h"
+#include "engine/wind_noise_device.h"
+#include "engine/wind_schedule.h"
 #endif
 
 #include <gtest/gtest.h>
@@ -222,6 +225,101 @@ TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("particle 17"), std::string::npos) << e.what();
   }
+}
+// The wind's noise: the GPU gives the CPU's bits exactly (cuda/physics/perlin_noise.cuh writes
+// every float operation with round-to-nearest intrinsics on the device, so nothing is fused).
+TEST(Cuda, PerlinNoiseEqualsTheCpuBitForBit) {
+  REQUIRE_GPU();
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937 rng(seed);
+  std::vector<Vec3> points;
+  for (float extent : {1.0f, 8.0f, 100.0f, 1e5f}) {
+    std::uniform_real_distribution<float> u(-extent, extent);
+    for (int k = 0; k < 250000; ++k) points.push_back(Vec3{u(rng), u(rng), u(rng)});
+  }
+  for (int i = -4; i <= 4; ++i)  // lattice points and their neighbours in float
+    for (float d : {-1e-7f, 0.0f, 1e-7f}) points.push_back(Vec3{i + d, 0.5f - i, static_cast<float>(i) * 0.25f});
+  for (uint32_t s : {0u, 1u, 99u, 4294967295u, static_cast<uint32_t>(rng())}) {
+    const std::vector<float> gpu = perlin_noise_on_device(points, s);
+    ASSERT_EQ(gpu.size(), points.size());
+    std::size_t differ = 0, first = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const float cpu = perlin_noise(points[i], s);
+      if (std::memcmp(&cpu, &gpu[i], sizeof(float)) != 0 && differ++ == 0) first = i;
+    }
+    EXPECT_EQ(differ, 0u) << "noise seed " << s << ": " << differ << " of " << points.size()
+                          << " differ, the first at (" << points[first].x << ", " << points[first].y << ", "
+                          << points[first].z << ")";
+  }
+}
+
+// The wind phase on identical inputs (x* = x, densities 1, the same velocities): the noise is the
+// same bits, logf may differ by an ulp and nvcc may fuse the final v += Delta v, so the velocities
+// agree to within 4 ulp.
+TEST(Cuda, WindPhaseMatchesTheCpuBackend) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  scene.wind.enabled = true;
+  scene.wind.velocity = glm::dvec3(-15.0, 0.0, -8.0);
+  scene.wind.amplitude = 3.0;
+  scene.wind.beta = 1.5;
+  scene.wind.noise_scale = 0.13;
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const InitialState st = test::random_compressed_state(scene, seed);
+  auto cpu = test::make_cpu_backend(scene, st);
+  auto gpu = make_gpu(scene, st);
+  cpu->predict(0.0f);  // x* = x exactly on both
+  gpu->predict(0.0f);
+  ASSERT_FALSE(cpu->build_neighbourhoods().found);
+  ASSERT_FALSE(gpu->build_neighbourhoods().found);
+  const WindStep w = make_wind_step(scene, seed);
+  cpu->apply_wind(w);
+  gpu->apply_wind(w);
+  const State c = by_id(state_of(*cpu)), g = by_id(state_of(*gpu));
+  double worst_ulps = 0.0;
+  for (std::size_t i = 0; i < c.v.size(); ++i) {
+    const float* a = &c.v[i].x;
+    const float* b = &g.v[i].x;
+    for (int k = 0; k < 3; ++k) {
+      const float mag = std::max(std::abs(a[k]), 1e-3f);
+      const float ulp = std::nextafter(mag, INFINITY) - mag;
+      worst_ulps = std::max(worst_ulps, std::abs(static_cast<double>(a[k]) - b[k]) / ulp);
+    }
+  }
+  EXPECT_LE(worst_ulps, 4.0);
+  RecordProperty("wind_worst_ulps", std::to_string(worst_ulps));
+}
+
+TEST(Cuda, WindyDamBreakStaysWithinCompareToleranceOfTheReference) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.0, 0.3, 0.8}, {0, 0, 0}, {0.36, 0.3, 0.42}, 0.015, Method::rdfpbf);
+  scene.solver.viscosity = 1e-4;
+  scene.wind.enabled = true;
+  scene.wind.velocity = glm::dvec3(12.0, 0.0, 0.0);
+  scene.wind.amplitude = 3.0;
+  scene.wind.beta = 1.5;
+  scene.wind.seed = 99;
+  scene.wind.noise_scale = 0.2;
+  scene.wind.pulse = WindPulse{WindPulseForm::seconds, 0.05, 0.02, 0, 0};
+  const InitialState st = sample_scene(scene);
+  Simulation sim(scene, make_gpu(scene, st));
+  reference::ReferenceSolver ref(scene, st);
+  const double tolerance = 0.05 * scene.particle_radius;  // dfpbf compare's default
+  int windy = 0;
+  for (int step = 0; step < 20; ++step) {
+    windy += sim.step().wind;
+    ref.step();
+    const State s = state_of(sim.backend());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      const glm::dvec3 d = glm::dvec3(s.x[k].x, s.x[k].y, s.x[k].z) - ref.positions()[s.id[k]];
+      worst = std::max(worst, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+    }
+    ASSERT_LE(worst, tolerance) << "step " << step + 1;
+  }
+  EXPECT_EQ(windy, 8);
 }
 #else
 TEST(Cuda, BuiltWithoutCuda) { GTEST_SKIP() << "this build has no CUDA parts"; }

@@ -150,6 +150,19 @@ TEST(PerlinNoise, ContinuousAcrossCellFaces) {
   }
 }
 
+TEST(PerlinNoise, GradientsAreTheDocumentedEdgeVectorsInOrder) {
+  // docs/physics.md's table G; g . d is one addition, so it must be exact.
+  const int g[12][3] = {{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1},  {-1, 0, 1},
+                        {1, 0, -1}, {-1, 0, -1}, {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}};
+  for (const Vec3& d : random_points(11, 200, 1.0f)) {
+    for (uint32_t k = 0; k < 12; ++k) {
+      const float want = static_cast<float>(g[k][0] * static_cast<double>(d.x) + g[k][1] * static_cast<double>(d.y) +
+                                            g[k][2] * static_cast<double>(d.z));
+      ASSERT_EQ(gradient_dot(k, d.x, d.y, d.z), want) << "gradient " << k;
+    }
+  }
+}
+
 TEST(PerlinNoise, DifferentSeedsGiveDifferentFields) {
   const std::vector<Vec3> pts = random_points(3, 1000, 5.0f);
   int differ = 0;

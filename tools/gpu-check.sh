@@ -2,8 +2,9 @@
 # On the GPU machine: unpack the carried packages, build with CUDA, run the whole test suite
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones. Prints a summary table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale
-#   (default: all but scale, which times 250k, 1M, 4M and 10M)
+#   tools/gpu-check.sh [STAGE ...]   stages: build test compare sanitize bench scale1m scale wind1m
+#   (default: all but scale, which times 250k, 1M, 4M and 10M; wind1m times the 1M dam break
+#   with the wind blowing every step)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -86,7 +87,8 @@ f = lambda k: float(d[k]["median_ms"])
 print(f"{sys.argv[1]:>14} fluid {int(t['fluid_particles']):>9} bnd {int(t['boundary_particles']):>9} "
       f"step {f('total'):8.3f} ms  grid {f('grid'):7.3f} alpha {f('alpha'):6.3f} dens {f('density'):8.3f} "
       f"({float(t['mean_density_iterations']):5.2f} it, {f('density_per_iteration'):6.3f}/it) visc {f('viscosity'):6.3f} "
-      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it)  "
+      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it) wind {f('wind'):6.3f} "
+      f"({100 * f('wind') / f('total'):.2f} %)  "
       f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s  bare {f('bare_neighbour_pass'):.3f} ms  {f('device_bytes_per_fluid_particle'):.0f} B/particle")
 PY
 }
@@ -113,6 +115,16 @@ if [ ${#radii[@]} -gt 0 ]; then
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
       note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
   done
+fi
+
+if has wind1m; then
+  # Issue 5's speed item: the wind phase at 1M particles, blowing in every step (no pulses), the
+  # paper's Figure 9 wind; its share of the step is printed in the summary line.
+  wind='{"velocity": [-18, 0, -0.5], "amplitude": 3.0, "beta": 1.5, "seed": 1}'
+  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638 \
+    --set "wind=$wind" --csv "$OUT/bench-cuda-wind-1m.csv" >"$OUT/bench-cuda-wind-1m.log" 2>&1 &&
+    note "$(bench_line cuda-wind-1m "$OUT/bench-cuda-wind-1m.csv")" ||
+    note "wind 1M: FAILED ($(tail -2 "$OUT/bench-cuda-wind-1m.log" | tr '\n' ' '))"
 fi
 
 echo

@@ -63,22 +63,17 @@ DFPBF_HD inline uint32_t lattice_gradient_index(int32_t ix, int32_t iy, int32_t 
   return h % 12u;
 }
 
-// g . d for the gradient g = one of the 12 cube-edge vectors (Perlin 2002), d = (x, y, z).
+// g . d for the gradient g = one of the 12 cube-edge vectors (Perlin 2002), d = (x, y, z), in the
+// order (1,1,0), (-1,1,0), (1,-1,0), (-1,-1,0), (1,0,1), (-1,0,1), (1,0,-1), (-1,0,-1), (0,1,1),
+// (0,-1,1), (0,1,-1), (0,-1,-1): index / 4 picks the pair of axes, bit 0 negates the first,
+// bit 1 the second. Written with selects, not a switch, so that the threads of a warp (whose
+// corners hash to different gradients) do not diverge; (-a) + (-b) rounds as -(a + b) does.
 DFPBF_HD inline float gradient_dot(uint32_t g, float x, float y, float z) {
-  switch (g) {
-    case 0: return add_rn(x, y);
-    case 1: return sub_rn(y, x);
-    case 2: return sub_rn(x, y);
-    case 3: return -add_rn(x, y);
-    case 4: return add_rn(x, z);
-    case 5: return sub_rn(z, x);
-    case 6: return sub_rn(x, z);
-    case 7: return -add_rn(x, z);
-    case 8: return add_rn(y, z);
-    case 9: return sub_rn(z, y);
-    case 10: return sub_rn(y, z);
-    default: return -add_rn(y, z);
-  }
+  float a = g < 8u ? x : y;
+  float b = g < 4u ? y : z;
+  a = (g & 1u) ? -a : a;
+  b = (g & 2u) ? -b : b;
+  return add_rn(a, b);
 }
 
 // Perlin's quintic fade 6t^5 - 15t^4 + 10t^3, as t t t (t (6 t - 15) + 10).
