@@ -3,12 +3,12 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes scale1m scale render
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes scale1m scale wind1m render
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests, lanes
-#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M;
-#   render builds if needed, then checks the EGL device and CUDA-GL sharing (the RenderInterop
-#   tests, compute-sanitizer on a CUDA run with frames) and runs tools/bench-render.sh into
-#   $OUT/render: tools/gpu-check.sh render)
+#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, wind1m times
+#   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
+#   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
+#   frames) and runs tools/bench-render.sh into $OUT/render: tools/gpu-check.sh render)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -98,7 +98,8 @@ f = lambda k: float(d[k]["median_ms"])
 print(f"{sys.argv[1]:>14} fluid {int(t['fluid_particles']):>9} bnd {int(t['boundary_particles']):>9} "
       f"step {f('total'):8.3f} ms  grid {f('grid'):7.3f} alpha {f('alpha'):6.3f} dens {f('density'):8.3f} "
       f"({float(t['mean_density_iterations']):5.2f} it, {f('density_per_iteration'):6.3f}/it) visc {f('viscosity'):6.3f} "
-      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it)  "
+      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it) wind {f('wind'):6.3f} "
+      f"({100 * f('wind') / f('total'):.2f} %)  "
       f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s  bare {f('bare_neighbour_pass'):.3f} ms  {f('device_bytes_per_fluid_particle'):.0f} B/particle")
 PY
 }
@@ -177,6 +178,16 @@ JSON
   else
     note "bench-render: FAILED ($(tail -3 "$OUT/bench-render.log" | tr '\n' ' '))"
   fi
+fi
+
+if has wind1m; then
+  # Issue 5's speed item: the wind phase at 1M particles, blowing in every step (no pulses), the
+  # paper's Figure 9 wind; its share of the step is printed in the summary line.
+  wind='{"velocity": [-18, 0, -0.5], "amplitude": 3.0, "beta": 1.5, "seed": 1}'
+  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638 \
+    --set "wind=$wind" --csv "$OUT/bench-cuda-wind-1m.csv" >"$OUT/bench-cuda-wind-1m.log" 2>&1 &&
+    note "$(bench_line cuda-wind-1m "$OUT/bench-cuda-wind-1m.csv")" ||
+    note "wind 1M: FAILED ($(tail -2 "$OUT/bench-cuda-wind-1m.log" | tr '\n' ' '))"
 fi
 
 echo

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "scene/render_settings.h"
+#include "scene/wind_settings.h"
 
 #include <glm/vec3.hpp>
 
@@ -91,6 +92,7 @@ struct Scene {
   // Keep predicted positions one radius inside the container after each density iteration.
   bool clamp_to_container = true;
   std::vector<FluidBlock> fluid_blocks;
+  WindSettings wind;                // off unless the scene has a wind section
   SolverSettings solver;
   TimeSettings time;
   OutputSettings output;
