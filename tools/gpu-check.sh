@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes scale1m scale wind1m render
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes warm scale1m scale wind1m render
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests, lanes
 #   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
@@ -19,7 +19,8 @@ stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench scale1m)
 has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
 summary=()
-note() { summary+=("$1"); echo "== $1"; }
+# SUMMARY_FILE (optional) gets each line as it comes, so a run cut short keeps what it measured.
+note() { summary+=("$1"); echo "== $1"; [ -z "${SUMMARY_FILE:-}" ] || echo "$1" >>"$SUMMARY_FILE"; }
 export PATH="/usr/local/cuda/bin:$PATH"
 BUILD=build-gpu
 BIN=$BUILD/dfpbf
@@ -178,6 +179,20 @@ JSON
   else
     note "bench-render: FAILED ($(tail -3 "$OUT/bench-render.log" | tr '\n' ' '))"
   fi
+fi
+
+if has warm; then
+  # The warm start (solver.warm_start, docs/physics.md) against the paper's cold start, at 73k and 1M.
+  for w in 0.5; do
+    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 100 --warmup 10 --set solver.warm_start=$w \
+      --csv "$OUT/warm$w-73k.csv" >"$OUT/warm$w-73k.log" 2>&1 && note "$(bench_line warm$w-73k "$OUT/warm$w-73k.csv")"
+    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 30 --warmup 5 --set solver.warm_start=$w \
+      --set particle_radius=0.010638 --csv "$OUT/warm$w-1m.csv" >"$OUT/warm$w-1m.log" 2>&1 &&
+      note "$(bench_line warm$w-1m "$OUT/warm$w-1m.csv")"
+    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 10 --warmup 3 --set solver.warm_start=$w \
+      --set particle_radius=0.005 --csv "$OUT/warm$w-10m.csv" >"$OUT/warm$w-10m.log" 2>&1 &&
+      note "$(bench_line warm$w-10m "$OUT/warm$w-10m.csv")"
+  done
 fi
 
 if has wind1m; then
