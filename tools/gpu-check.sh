@@ -118,7 +118,7 @@ fi
 if has lanes; then
   # Threads a particle for the neighbour-walking kernels (DFPBF_CUDA_LANES), at two sizes.
   for l in 1 2 4 8 16; do
-    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
+    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 40 --warmup 10 \
       --csv "$OUT/lanes$l-73k.csv" >"$OUT/lanes$l-73k.log" 2>&1 && note "$(bench_line lanes$l-73k "$OUT/lanes$l-73k.csv")"
   done
   # What the per-cell ordering of the sort (bit-identical runs) costs: the same runs without it.
@@ -127,7 +127,7 @@ if has lanes; then
   DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
     --set particle_radius=0.010638 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
     note "$(bench_line nondet-1m "$OUT/nondet-1m.csv")"
-  for l in 1 4 8; do
+  for l in 1 8; do  # 4, the default, is scale1m's run
     DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
       --set particle_radius=0.010638 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
       note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
@@ -189,9 +189,10 @@ if has warm; then
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 30 --warmup 5 --set solver.warm_start=$w \
       --set particle_radius=0.010638 --csv "$OUT/warm$w-1m.csv" >"$OUT/warm$w-1m.log" 2>&1 &&
       note "$(bench_line warm$w-1m "$OUT/warm$w-1m.csv")"
-    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 10 --warmup 3 --set solver.warm_start=$w \
-      --set particle_radius=0.005 --csv "$OUT/warm$w-10m.csv" >"$OUT/warm$w-10m.log" 2>&1 &&
-      note "$(bench_line warm$w-10m "$OUT/warm$w-10m.csv")"
+    # WARM_10M=1 adds the 9.8M dam break (its set-up on the host takes a minute).
+    [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/dam_break_73k.json --backend cuda --steps 10 --warmup 3 \
+      --set solver.warm_start=$w --set particle_radius=0.005 --csv "$OUT/warm$w-10m.csv" >"$OUT/warm$w-10m.log" 2>&1 &&
+      note "$(bench_line warm$w-10m "$OUT/warm$w-10m.csv")"; }
   done
 fi
 
