@@ -2,7 +2,7 @@
 # Times the renderer's whole frame path (particles into the GL buffer, draw, read-back, PNG on
 # the worker threads) through `dfpbf bench --render`, at 1920x1080 unless told otherwise, on
 #   default  scenes/default.json, 20 steps in (8,664 particles, the water moving)
-#   1m       a synthetic 1M-particle set: the 73.4k dam break's box and block at r = 0.010638
+#   1m       a synthetic 1M-particle set: the 73.4k dam break's box and block at r = 0.010638298 (just above 1/94)
 #            (about 1.0M fluid particles in their initial lattice), no steps (--render-only)
 # and writes one CSV row a case to $OUT/bench-render.csv (logs and the bench CSVs beside it):
 #   case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,
@@ -40,7 +40,7 @@ echo "case,renderer,backend,particles,width,height,frames,median_attributes_ms,m
 for c in "${cases[@]}"; do
   case "$c" in
     default) args=(scenes/default.json --render --steps 20 --warmup 0) ;;
-    1m) args=(scenes/dam_break_73k.json --render-only --set particle_radius=0.010638) ;;
+    1m) args=(scenes/dam_break_73k.json --render-only --set particle_radius=0.010638298) ;;
     *) echo "bench-render.sh: unknown case '$c' (default, 1m)" >&2; exit 2 ;;
   esac
   log=$out/bench-render-$c.log

@@ -125,11 +125,11 @@ if has lanes; then
   DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
     --csv "$OUT/nondet-73k.csv" >"$OUT/nondet-73k.log" 2>&1 && note "$(bench_line nondet-73k "$OUT/nondet-73k.csv")"
   DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
-    --set particle_radius=0.010638 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
+    --set particle_radius=0.010638298 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
     note "$(bench_line nondet-1m "$OUT/nondet-1m.csv")"
   for l in 1 8; do  # 4, the default, is scale1m's run
     DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
-      --set particle_radius=0.010638 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
+      --set particle_radius=0.010638298 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
       note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
   done
 fi
@@ -137,8 +137,11 @@ fi
 radii=()
 # r = 1/(2k): every extent of the block and the box is a whole number of lattice spacings, so the
 # lattice keeps one spacing from the walls (282k, 1.0M, 4.0M, 9.8M fluid particles).
-has scale1m && radii=(0.010638)
-has scale && radii=(0.016129 0.010638 0.0067568 0.005)
+# The radii lie just above 1/62, 1/94, 1/148, 1/200: at r = 0.010638 (1/94 cut to six digits,
+# below it) the 2 m block is 94.003 spacings, the sampler fits one more layer and the lattice
+# starts half a spacing from the floor (that run blew up in its first steps).
+has scale1m && radii=(0.010638298)
+has scale && radii=(0.0161290323 0.010638298 0.0067567568 0.005)
 if [ ${#radii[@]} -gt 0 ]; then
   # The 73.4k dam break with a smaller radius: the same box and block.
   for r in "${radii[@]}"; do
@@ -187,7 +190,7 @@ if has warm; then
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 100 --warmup 10 --set solver.warm_start=$w \
       --csv "$OUT/warm$w-73k.csv" >"$OUT/warm$w-73k.log" 2>&1 && note "$(bench_line warm$w-73k "$OUT/warm$w-73k.csv")"
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 30 --warmup 5 --set solver.warm_start=$w \
-      --set particle_radius=0.010638 --csv "$OUT/warm$w-1m.csv" >"$OUT/warm$w-1m.log" 2>&1 &&
+      --set particle_radius=0.010638298 --csv "$OUT/warm$w-1m.csv" >"$OUT/warm$w-1m.log" 2>&1 &&
       note "$(bench_line warm$w-1m "$OUT/warm$w-1m.csv")"
     # WARM_10M=1 adds the 9.8M dam break (its set-up on the host takes a minute).
     [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/dam_break_73k.json --backend cuda --steps 10 --warmup 3 \
@@ -200,7 +203,7 @@ if has wind1m; then
   # Issue 5's speed item: the wind phase at 1M particles, blowing in every step (no pulses), the
   # paper's Figure 9 wind; its share of the step is printed in the summary line.
   wind='{"velocity": [-18, 0, -0.5], "amplitude": 3.0, "beta": 1.5, "seed": 1}'
-  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638 \
+  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
     --set "wind=$wind" --csv "$OUT/bench-cuda-wind-1m.csv" >"$OUT/bench-cuda-wind-1m.log" 2>&1 &&
     note "$(bench_line cuda-wind-1m "$OUT/bench-cuda-wind-1m.csv")" ||
     note "wind 1M: FAILED ($(tail -2 "$OUT/bench-cuda-wind-1m.log" | tr '\n' ' '))"
