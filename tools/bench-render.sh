@@ -33,7 +33,8 @@ bin=$build/dfpbf
 [ -x "$bin" ] || { echo "bench-render.sh: no $bin (build first: tools/build.sh)" >&2; exit 2; }
 out=${OUT:-bench/out/render}
 mkdir -p "$out"
-commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+# DFPBF_COMMIT names the commit where the tree has no usable git (the GPU machine's copy).
+commit=${DFPBF_COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)}
 csv=$out/bench-render.csv
 echo "case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,median_readback_ms,median_png_ms,frame_path_ms,frames_per_s,commit" >"$csv"
 

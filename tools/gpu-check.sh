@@ -185,18 +185,19 @@ JSON
 fi
 
 if has warm; then
-  # The warm start (solver.warm_start, docs/physics.md) against the paper's cold start, at 73k and 1M.
-  for w in 0.5; do
+  # The warm start (solver.warm_start, docs/physics.md) against the paper's cold start over the
+  # same steps: 73k (steps 11-110) and 1M (steps 11-60, the window of scale1m's cold run).
+  for w in 0 0.5; do
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 100 --warmup 10 --set solver.warm_start=$w \
       --csv "$OUT/warm$w-73k.csv" >"$OUT/warm$w-73k.log" 2>&1 && note "$(bench_line warm$w-73k "$OUT/warm$w-73k.csv")"
-    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 30 --warmup 5 --set solver.warm_start=$w \
-      --set particle_radius=0.010638298 --csv "$OUT/warm$w-1m.csv" >"$OUT/warm$w-1m.log" 2>&1 &&
-      note "$(bench_line warm$w-1m "$OUT/warm$w-1m.csv")"
-    # WARM_10M=1 adds the 9.8M dam break (its set-up on the host takes a minute).
-    [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/dam_break_73k.json --backend cuda --steps 10 --warmup 3 \
-      --set solver.warm_start=$w --set particle_radius=0.005 --csv "$OUT/warm$w-10m.csv" >"$OUT/warm$w-10m.log" 2>&1 &&
-      note "$(bench_line warm$w-10m "$OUT/warm$w-10m.csv")"; }
   done
+  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set solver.warm_start=0.5 \
+    --set particle_radius=0.010638298 --csv "$OUT/warm0.5-1m.csv" >"$OUT/warm0.5-1m.log" 2>&1 &&
+    note "$(bench_line warm0.5-1m "$OUT/warm0.5-1m.csv")"
+  # WARM_10M=1 adds the 9.8M dam break (steps 11-60, as scale's cold run; its set-up takes a minute).
+  [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 \
+    --set solver.warm_start=0.5 --set particle_radius=0.005 --csv "$OUT/warm0.5-10m.csv" >"$OUT/warm0.5-10m.log" 2>&1 &&
+    note "$(bench_line warm0.5-10m "$OUT/warm0.5-10m.csv")"; }
 fi
 
 if has wind1m; then
