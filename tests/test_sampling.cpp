@@ -1,12 +1,14 @@
 // Fluid lattices and box surfaces (host/scene/sampling.h): counts from the documented formulas,
 // the paper's particle counts, spacing, centring, and a surface covered once and without holes.
 #include "scene/sampling.h"
+#include "scene/scene_loader.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -193,3 +195,31 @@ TEST(SamplingScene, BlocksVelocitiesAndBoundary) {
 }
 
 }  // namespace
+
+// The 2 m block on the floor: at r = 1/94 it is 94 spacings and its first layer sits one spacing
+// above the floor; at r = 0.010638 (1/94 cut to six digits) it is 94.003 spacings, the sampler
+// fits one more layer, and the first sits half a spacing up (that run blew up on the GPU).
+TEST(SamplingFluid, WarnsWhereABlockStartsCloseToAWall) {
+  using namespace dfpbf;
+  Scene s;
+  s.container = Box{{0, 0, 0}, {6, 3, 4}};
+  s.fluid_blocks = {FluidBlock{Box{{0.5, 1.0, 0.0}, {5.5, 2.0, 2.0}}, glm::dvec3(0.0)}};
+  s.particle_radius = 0.010638298;  // just above 1/94
+  EXPECT_TRUE(wall_gap_warnings(s).empty());
+  s.particle_radius = 0.010638;
+  const std::vector<std::string> w = wall_gap_warnings(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("fluid block 0"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("min z wall"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("0.50 lattice spacings"), std::string::npos) << w[0];
+  // A block away from every wall is never warned about, whatever its extent.
+  s.fluid_blocks[0].box = Box{{0.5, 1.0, 0.3}, {5.5, 2.0, 2.3}};
+  EXPECT_TRUE(wall_gap_warnings(s).empty());
+  // Every shipped scene starts well.
+  for (const char* name : {"default", "dam_break_19k", "dam_break_35k", "dam_break_58k", "dam_break_73k",
+                           "dam_break_67k", "resting_column", "wind_block_none", "wind_block_x10",
+                           "wind_block_x15_z8", "wind_block_x18_z05"}) {
+    const Scene shipped = load_scene(std::string(DFPBF_SOURCE_DIR) + "/scenes/" + name + ".json");
+    EXPECT_TRUE(wall_gap_warnings(shipped).empty()) << name << ": " << wall_gap_warnings(shipped).front();
+  }
+}

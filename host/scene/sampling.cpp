@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace dfpbf {
 
@@ -63,6 +64,37 @@ std::vector<glm::dvec3> sample_fluid_block(const Box& block, double spacing) {
     }
   }
   return points;
+}
+
+std::vector<std::string> wall_gap_warnings(const Scene& scene) {
+  std::vector<std::string> out;
+  const double s = scene.lattice_spacing();
+  const char* axis = "xyz";
+  for (std::size_t b = 0; b < scene.fluid_blocks.size(); ++b) {
+    const Box& block = scene.fluid_blocks[b].box;
+    for (int a = 0; a < 3; ++a) {
+      const double extent = block.max[a] - block.min[a];
+      const int n = fluid_lattice_count(extent, s);
+      if (n <= 0) continue;
+      const double first = 0.5 * (block.min[a] + block.max[a]) - 0.5 * (n - 1) * s;
+      const double last = first + (n - 1) * s;
+      const double tol = 1e-9 * std::max(1.0, std::abs(extent));
+      const struct { bool on_wall; double gap; const char* side; } faces[2] = {
+          {std::abs(block.min[a] - scene.container.min[a]) <= tol, first - scene.container.min[a], "min"},
+          {std::abs(block.max[a] - scene.container.max[a]) <= tol, scene.container.max[a] - last, "max"}};
+      for (const auto& f : faces) {
+        if (!f.on_wall || f.gap >= 0.75 * s) continue;
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "fluid block %zu: its first layer on the container's %s %c wall sits %.2f lattice spacings "
+                      "from it (the block is %.4f spacings 2r = %.6g m across, not a whole number), so it starts "
+                      "compressed and may blow up; make the extent a whole multiple of 2r (or r a little larger)",
+                      b, f.side, axis[a], f.gap / s, extent / s, s);
+        out.emplace_back(buf);
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<glm::dvec3> sample_box_surface(const Box& box, double spacing) {

@@ -7,6 +7,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace dfpbf {
@@ -27,6 +28,13 @@ std::vector<glm::dvec3> sample_fluid_block(const Box& block, double spacing);
 std::vector<glm::dvec3> sample_box_surface(const Box& box, double spacing);
 
 InitialState sample_scene(const Scene& scene);
+
+// A block face on a container wall should leave one spacing free there, as a resting fluid
+// would. Where the block's extent is no whole number of spacings (a radius typed with too few
+// digits, say), the sampler centres the lattice and its first layer sits closer: it starts
+// compressed against the wall's particles and may blow the run up in its first steps. One line
+// for every such face closer than 0.75 spacings, naming the block, the wall and the gap.
+std::vector<std::string> wall_gap_warnings(const Scene& scene);
 
 // The per-axis counts behind the two samplers, for validation, reports and tests. Both read
 // E/s with a tolerance of 1e-9, so an extent meant as a multiple of s counts as that multiple
