@@ -115,23 +115,14 @@ if has bench; then
     note "$(bench_line cpu$(nproc)-73k "$OUT/bench-cpu16-73k.csv")"
 fi
 
-if has lanes; then
-  # Threads a particle for the neighbour-walking kernels (DFPBF_CUDA_LANES), at two sizes.
-  for l in 1 2 4 8 16; do
-    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 40 --warmup 10 \
-      --csv "$OUT/lanes$l-73k.csv" >"$OUT/lanes$l-73k.log" 2>&1 && note "$(bench_line lanes$l-73k "$OUT/lanes$l-73k.csv")"
-  done
-  # What the per-cell ordering of the sort (bit-identical runs) costs: the same runs without it.
-  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
-    --csv "$OUT/nondet-73k.csv" >"$OUT/nondet-73k.log" 2>&1 && note "$(bench_line nondet-73k "$OUT/nondet-73k.csv")"
-  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
-    --set particle_radius=0.010638298 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
-    note "$(bench_line nondet-1m "$OUT/nondet-1m.csv")"
-  for l in 1 8; do  # 4, the default, is scale1m's run
-    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
-      --set particle_radius=0.010638298 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
-      note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
-  done
+if has wind1m; then
+  # Issue 5's speed item: the wind phase at 1M particles, blowing in every step (no pulses), the
+  # paper's Figure 9 wind; its share of the step is printed in the summary line.
+  wind='{"velocity": [-18, 0, -0.5], "amplitude": 3.0, "beta": 1.5, "seed": 1}'
+  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
+    --set "wind=$wind" --csv "$OUT/bench-cuda-wind-1m.csv" >"$OUT/bench-cuda-wind-1m.log" 2>&1 &&
+    note "$(bench_line cuda-wind-1m "$OUT/bench-cuda-wind-1m.csv")" ||
+    note "wind 1M: FAILED ($(tail -2 "$OUT/bench-cuda-wind-1m.log" | tr '\n' ' '))"
 fi
 
 radii=()
@@ -200,14 +191,23 @@ if has warm; then
     note "$(bench_line warm0.5-10m "$OUT/warm0.5-10m.csv")"; }
 fi
 
-if has wind1m; then
-  # Issue 5's speed item: the wind phase at 1M particles, blowing in every step (no pulses), the
-  # paper's Figure 9 wind; its share of the step is printed in the summary line.
-  wind='{"velocity": [-18, 0, -0.5], "amplitude": 3.0, "beta": 1.5, "seed": 1}'
-  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
-    --set "wind=$wind" --csv "$OUT/bench-cuda-wind-1m.csv" >"$OUT/bench-cuda-wind-1m.log" 2>&1 &&
-    note "$(bench_line cuda-wind-1m "$OUT/bench-cuda-wind-1m.csv")" ||
-    note "wind 1M: FAILED ($(tail -2 "$OUT/bench-cuda-wind-1m.log" | tr '\n' ' '))"
+if has lanes; then
+  # Threads a particle for the neighbour-walking kernels (DFPBF_CUDA_LANES), at two sizes.
+  for l in 1 2 4 8 16; do
+    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 40 --warmup 10 \
+      --csv "$OUT/lanes$l-73k.csv" >"$OUT/lanes$l-73k.log" 2>&1 && note "$(bench_line lanes$l-73k "$OUT/lanes$l-73k.csv")"
+  done
+  # What the per-cell ordering of the sort (bit-identical runs) costs: the same runs without it.
+  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 60 --warmup 10 \
+    --csv "$OUT/nondet-73k.csv" >"$OUT/nondet-73k.log" 2>&1 && note "$(bench_line nondet-73k "$OUT/nondet-73k.csv")"
+  DFPBF_CUDA_DETERMINISTIC=0 $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
+    --set particle_radius=0.010638298 --csv "$OUT/nondet-1m.csv" >"$OUT/nondet-1m.log" 2>&1 &&
+    note "$(bench_line nondet-1m "$OUT/nondet-1m.csv")"
+  for l in 1 8; do  # 4, the default, is scale1m's run
+    DFPBF_CUDA_LANES=$l $BIN bench scenes/dam_break_73k.json --backend cuda --steps 15 --warmup 5 \
+      --set particle_radius=0.010638298 --csv "$OUT/lanes$l-1m.csv" >"$OUT/lanes$l-1m.log" 2>&1 &&
+      note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
+  done
 fi
 
 echo
