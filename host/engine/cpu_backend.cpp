@@ -154,13 +154,17 @@ void CpuBackend::start_density_solve(float omega) {
     carried_[k] = theta * multiplier_sum_[k];
     multiplier_sum_[k] = carried_[k];
   }
-  if (theta <= 0.0f) return;
-  // The carried multipliers' correction, as one more Jacobi iteration would apply it (eq. 12, 13).
+  // The carried multipliers' correction, as one more Jacobi iteration would apply it.
+  if (theta > 0.0f) correct_positions(carried_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, omega);
+}
+
+// Eq. (12) for every particle from the same positions (Jacobi), then eq. (13),
+// x* += (1 + omega) dx, with the container's collision response.
+void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr, float omega) {
   const Neighbourhood nb = neighbourhood();
-  const TensileCorrection none{0.0f, 1.0f, 0.0f};
-  const float* carried = carried_.data();
+  const long n = static_cast<long>(xp_.size());
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) delta_[static_cast<std::size_t>(i)] = constraint_correction(static_cast<uint32_t>(i), nb, carried, none);
+  for (long i = 0; i < n; ++i) delta_[static_cast<std::size_t>(i)] = constraint_correction(static_cast<uint32_t>(i), nb, lambda, scorr);
   const float scale = 1.0f + omega;
   const ContainerClamp clamp = config_.clamp;
 #pragma omp parallel for schedule(static)
@@ -193,18 +197,7 @@ DensityIterationResult CpuBackend::density_iteration(float omega) {
     const float dq = config_.scorr_dq * config_.kernel.h;
     scorr = TensileCorrection{config_.scorr_k, config_.scorr_n, 1.0f / config_.kernel.w(dq * dq)};
   }
-  const long ln = static_cast<long>(n);
-  const float* lambda = lambda_.data();
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < ln; ++i) delta_[static_cast<std::size_t>(i)] = constraint_correction(static_cast<uint32_t>(i), nb, lambda, scorr);
-  // Line 11, x* += (1 + omega) dx (eq. 13), with the container's collision response.
-  const float scale = 1.0f + omega;
-  const ContainerClamp clamp = config_.clamp;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < ln; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    xp_[k] = clamp_to_container(xp_[k] + scale * delta_[k], clamp);
-  }
+  correct_positions(lambda_.data(), scorr, omega);
   return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
 }
 

@@ -2,6 +2,7 @@
 // cuda/physics/ that the CUDA backend runs too.
 #pragma once
 
+#include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 #include "engine/backend.h"
@@ -68,6 +69,7 @@ class CpuBackend final : public Backend {
  private:
   Neighbourhood neighbourhood() const;
   void apply_delta(std::vector<Vec3>& target, float scale);
+  void correct_positions(const float* lambda, TensileCorrection scorr, float omega);
 
   EngineConfig config_;
   GridGeometry geometry_;
