@@ -4,6 +4,7 @@
 #include "app/bench_frame_path.h"
 #include "app/commands.h"
 #include "engine/simulation.h"
+#include "io/sample_statistics.h"
 #include "scene/sampling.h"
 
 #include <algorithm>
@@ -14,17 +15,6 @@
 namespace dfpbf::app {
 
 namespace {
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double mean(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
 
 // One CSV row: a name and its median and mean.
 struct Row {

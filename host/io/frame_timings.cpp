@@ -1,5 +1,7 @@
 #include "io/frame_timings.h"
 
+#include "io/sample_statistics.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -7,23 +9,6 @@
 #include <stdexcept>
 
 namespace dfpbf {
-
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-}
-
-}  // namespace
 
 std::vector<std::string> frame_timing_columns() {
   return {"frame", "time", "step", "drawn", "sim_ms", "attributes_ms", "render_ms", "readback_ms", "encode_ms"};
