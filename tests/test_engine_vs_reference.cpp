@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <random>
 
@@ -94,12 +95,36 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   ref.find_neighbours();
   const auto& ids = eng->ids();
   {
-    // Same neighbour counts particle by particle (the exact sets are tested in test_grid).
+    // The same neighbours particle by particle, but for pairs whose distance lies within
+    // rounding of h: the engine decides in float, the reference in double, and random inputs
+    // put a pair there now and then (seed 507561443 did: 46 against 45).
+    const double h2 = scene.support_radius() * scene.support_radius();
+    const auto ambiguous = [&](const glm::dvec3& a, const glm::dvec3& b) {
+      const glm::dvec3 d = a - b;
+      return std::abs(glm::dot(d, d) - h2) < 1e-5 * h2;
+    };
+    const auto& xr = ref.predicted_positions();
     const auto& fo = eng->fluid_neighbour_offsets();
+    const auto& fi = eng->fluid_neighbour_indices();
     const auto& bo = eng->boundary_neighbour_offsets();
     for (std::size_t k = 0; k < n; ++k) {
-      ASSERT_EQ(fo[k + 1] - fo[k], ref.fluid_neighbours()[ids[k]].size()) << "particle " << ids[k];
-      ASSERT_EQ(bo[k + 1] - bo[k], ref.boundary_neighbours()[ids[k]].size()) << "particle " << ids[k];
+      const uint32_t id = ids[k];
+      std::vector<int> engine_set;
+      for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) engine_set.push_back(static_cast<int>(ids[fi[e]]));
+      std::vector<int> ref_set = ref.fluid_neighbours()[id];
+      std::sort(engine_set.begin(), engine_set.end());
+      std::sort(ref_set.begin(), ref_set.end());
+      std::vector<int> differ;
+      std::set_symmetric_difference(engine_set.begin(), engine_set.end(), ref_set.begin(), ref_set.end(),
+                                    std::back_inserter(differ));
+      for (int j : differ) ASSERT_TRUE(ambiguous(xr[id], xr[static_cast<std::size_t>(j)])) << "particles " << id << ", " << j;
+      // Boundary rows index the engine's own (sorted) boundary order: compare their lengths, up
+      // to the boundary particles within rounding of h.
+      int near_h = 0;
+      for (const glm::dvec3& b : ref.boundary_positions()) near_h += ambiguous(xr[id], b);
+      const long engine_count = static_cast<long>(bo[k + 1] - bo[k]);
+      const long ref_count = static_cast<long>(ref.boundary_neighbours()[id].size());
+      ASSERT_LE(std::abs(engine_count - ref_count), near_h) << "particle " << id;
     }
   }
 
