@@ -110,6 +110,19 @@ float chroma_distance(const std::array<float, 3>& a, const Rgb& b) {
   return d;
 }
 
+// A camera 2 m in front of the origin, looking at it, and nothing drawn but the particles.
+Camera front_view(FrameRenderer& r) {
+  Camera cam;
+  cam.eye = {0, -2, 0};
+  cam.target = {0, 0, 0};
+  cam.near_plane = 0.1f;
+  cam.far_plane = 10.0f;
+  r.set_camera(cam);
+  r.set_draw_container(false);
+  r.set_overlay(false);
+  return cam;
+}
+
 }  // namespace
 
 // --- in process -----------------------------------------------------------------------------
@@ -140,14 +153,7 @@ TEST(RenderColours, SpeedRangeWithAMinimum) {
 
   constexpr int W = 160, H = 120;
   RENDERER_OR_SKIP(r, W, H);
-  Camera cam;
-  cam.eye = {0, -2, 0};
-  cam.target = {0, 0, 0};
-  cam.near_plane = 0.1f;
-  cam.far_plane = 10.0f;
-  r->set_camera(cam);
-  r->set_draw_container(false);
-  r->set_overlay(false);
+  const Camera cam = front_view(*r);
   r->set_speed_min(1.0f);
   // Speed 1 at the bottom of a 1..3 range is blue; speed 3 red.
   r->render({{-0.3f, 0, 0}, {0.3f, 0, 0}}, {1.0f, 3.0f}, RenderBox{}, 0.08f, 3.0f);
@@ -166,14 +172,7 @@ TEST(RenderColours, SpeedRangeWithAMinimum) {
 TEST(RenderBodies, BodyParticlesAreDrawnInTheirOwnColour) {
   constexpr int W = 160, H = 120;
   RENDERER_OR_SKIP(r, W, H);
-  Camera cam;
-  cam.eye = {0, -2, 0};
-  cam.target = {0, 0, 0};
-  cam.near_plane = 0.1f;
-  cam.far_plane = 10.0f;
-  r->set_camera(cam);
-  r->set_draw_container(false);
-  r->set_overlay(false);
+  front_view(*r);
   const Rgb body{0.9f, 0.1f, 0.9f};  // magenta: on no point of the speed ramp
   r->set_body_particles({{0.0f, 0.0f, 0.0f}}, 0.1f, body);
   r->render({{0.4f, 0.0f, 0.0f}}, {0.0f}, RenderBox{}, 0.08f, 1.0f);

@@ -4,6 +4,7 @@
 #include "scene/sampling.h"
 #include "scene/scene.h"
 #include "scene/scene_loader.h"
+#include "scene_test_support.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -47,22 +48,12 @@ json base() {
 }
 
 dfpbf::Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
-  return dfpbf::parse_scene(j.dump(2), kOrigin, o);
+  return dfpbf::test::parse_scene_json(j, kOrigin, o);
 }
 
-// Runs `f`, expects a SceneError whose message starts with `origin` and holds every part.
 void expect_error(const std::function<void()>& f, const std::vector<std::string>& parts,
                   const std::string& origin = kOrigin) {
-  try {
-    f();
-    ADD_FAILURE() << "no SceneError; expected one containing '" << parts.front() << "'";
-  } catch (const SceneError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(origin, 0), 0u) << "message does not start with " << origin << ": " << msg;
-    for (const std::string& p : parts) {
-      EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
-    }
-  }
+  dfpbf::test::expect_scene_error(f, parts, origin);
 }
 
 void expect_json_error(const json& j, const std::vector<std::string>& parts,

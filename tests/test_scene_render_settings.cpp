@@ -3,6 +3,7 @@
 // file and from --set alike.
 #include "scene/scene.h"
 #include "scene/scene_loader.h"
+#include "scene_test_support.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,18 +34,11 @@ json base() {
 }
 
 dfpbf::Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
-  return dfpbf::parse_scene(j.dump(2), kOrigin, o);
+  return dfpbf::test::parse_scene_json(j, kOrigin, o);
 }
 
 void expect_error(const json& j, const std::vector<std::string>& parts, const std::vector<SceneOverride>& o = {}) {
-  try {
-    parse(j, o);
-    ADD_FAILURE() << "no SceneError; expected one containing '" << parts.front() << "'";
-  } catch (const SceneError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(kOrigin, 0), 0u) << msg;
-    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
-  }
+  dfpbf::test::expect_scene_error([&] { parse(j, o); }, parts, kOrigin);
 }
 
 json with_render(const json& render) {

@@ -3,6 +3,7 @@
 // Figure 9 scenes as the paper gives them.
 #include "scene/sampling.h"
 #include "scene/scene_loader.h"
+#include "scene_test_support.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -44,19 +45,11 @@ json scene_with_wind() {
 }
 
 dfpbf::Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
-  return dfpbf::parse_scene(j.dump(2), kOrigin, o);
+  return dfpbf::test::parse_scene_json(j, kOrigin, o);
 }
 
-// Expects a SceneError that starts with the file's name and holds every part.
 void expect_error(const json& j, const std::vector<std::string>& parts, const std::vector<SceneOverride>& o = {}) {
-  try {
-    parse(j, o);
-    ADD_FAILURE() << "no SceneError; expected one containing '" << parts.front() << "'";
-  } catch (const SceneError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(kOrigin, 0), 0u) << msg;
-    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
-  }
+  dfpbf::test::expect_scene_error([&] { parse(j, o); }, parts, kOrigin);
 }
 
 TEST(WindScene, NoSectionMeansNoWind) {
