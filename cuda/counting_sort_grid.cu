@@ -54,24 +54,26 @@ __global__ void order_cells_kernel(const uint32_t* cell_start, uint32_t cells, u
 void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positions, uint32_t n,
                                uint32_t* outside_index, cudaStream_t stream) {
   cells_ = geometry.cell_count();
-  keys_.grow(n);
-  rank_.grow(n);
-  permutation_.grow(n);
-  counts_.grow(cells_ + 1);
-  cell_start_.grow(cells_ + 1);
-  DFPBF_CUDA_CHECK(cudaMemsetAsync(counts_.data(), 0, (cells_ + 1) * sizeof(uint32_t), stream));
+  // Exact sizes: the particle and cell counts do not change during a run (resize() keeps an
+  // allocation of the same size).
+  keys_.resize(n);
+  rank_.resize(n);
+  permutation_.resize(n);
+  cell_start_.resize(cells_ + 1);
+  // The counts go into cell_start and are scanned in place (CUB allows it): no counts array.
+  DFPBF_CUDA_CHECK(cudaMemsetAsync(cell_start_.data(), 0, (cells_ + 1) * sizeof(uint32_t), stream));
   DFPBF_CUDA_CHECK(cudaMemsetAsync(outside_index, 0xff, sizeof(uint32_t), stream));
   if (n > 0) {
     cell_keys_kernel<<<blocks_for(n), kThreads, 0, stream>>>(geometry, positions, n, keys_.data(), rank_.data(),
-                                                             counts_.data(), outside_index);
+                                                             cell_start_.data(), outside_index);
     DFPBF_CUDA_LAUNCHED("cell_keys_kernel");
   }
-  // counts has one spare zero at the end, so the scan's last entry is the total.
+  // The counts have one spare zero at the end, so the scan's last entry is the total.
   std::size_t temp = 0;
-  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, counts_.data(), cell_start_.data(),
+  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, cell_start_.data(), cell_start_.data(),
                                                  static_cast<int>(cells_ + 1), stream));
   if (temp > scan_temp_.size()) scan_temp_.grow(temp);
-  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, counts_.data(), cell_start_.data(),
+  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, cell_start_.data(), cell_start_.data(),
                                                  static_cast<int>(cells_ + 1), stream));
   if (n > 0) {
     scatter_kernel<<<blocks_for(n), kThreads, 0, stream>>>(keys_.data(), rank_.data(), cell_start_.data(), n, cells_,
@@ -86,7 +88,7 @@ void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positio
 }
 
 std::size_t CountingSortGridGpu::bytes() const {
-  return keys_.bytes() + rank_.bytes() + permutation_.bytes() + counts_.bytes() + cell_start_.bytes() +
+  return keys_.bytes() + rank_.bytes() + permutation_.bytes() + cell_start_.bytes() +
          scan_temp_.bytes();
 }
 

@@ -28,7 +28,7 @@ class CountingSortGridGpu {
   std::size_t bytes() const;
 
  private:
-  DeviceBuffer<uint32_t> keys_, rank_, permutation_, counts_, cell_start_;
+  DeviceBuffer<uint32_t> keys_, rank_, permutation_, cell_start_;
   DeviceBuffer<unsigned char> scan_temp_;
   uint32_t cells_ = 0;
   bool deterministic_ = true;

@@ -162,11 +162,16 @@ __global__ void density_lambda_kernel(Neighbourhood nb, uint32_t n, bool inequal
     if (recompute_alpha) alpha[i] = a;
     const float c = rho - 1.0f;
     density[i] = rho;
-    float carry = carried[i];
-    const float l = warm_lambda(c, alpha[i], inequality, carry);
-    carried[i] = carry;
+    float l;
+    if (carried) {  // the warm start's buffers exist only when solver.warm_start > 0
+      float carry = carried[i];
+      l = warm_lambda(c, alpha[i], inequality, carry);
+      carried[i] = carry;
+      multiplier_sum[i] += l;
+    } else {
+      l = constraint_lambda(c, alpha[i], inequality);  // = warm_lambda with nothing carried
+    }
     lambda[i] = l;
-    multiplier_sum[i] += l;
     err = c > 0.0f ? c : 0.0f;
     rmax = rho;
   }
@@ -262,16 +267,16 @@ __global__ void bare_pass_kernel(GridView fluid, SphKernel kernel, uint32_t n, f
 
 }  // namespace
 
-std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, double neighbours,
-                                      double boundary_neighbours) {
-  const double per_fluid = 4 * sizeof(Vec3)            // x, x*, v, delta (also the gather's target)
-                           + 2 * sizeof(uint32_t)      // id and its scratch
-                           + 6 * sizeof(float)         // alpha, lambda, density, divergence, warm start's two
-                           + 3 * sizeof(uint32_t)      // keys, rank, permutation
-                           + 2 * sizeof(uint32_t)      // neighbour offsets (counts scanned in place)
-                           + 1.3 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
+std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, bool warm_start,
+                                      double neighbours, double boundary_neighbours) {
+  const double per_fluid = 4 * sizeof(Vec3)                        // x, x*, v, delta (also the gather's target)
+                           + 2 * sizeof(uint32_t)                  // id and its scratch
+                           + (warm_start ? 6 : 4) * sizeof(float)  // alpha, lambda, density, divergence (+ 2)
+                           + 3 * sizeof(uint32_t)                  // keys, rank, permutation
+                           + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
+                           + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
   const double per_boundary = sizeof(Vec3) + sizeof(float);
-  const double per_cell = 4 * sizeof(uint32_t);
+  const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
 }
 
@@ -289,7 +294,8 @@ class CudaBackend final : public Backend {
     // Refuse a run that cannot fit, with the numbers.
     std::size_t free_b = 0, total_b = 0;
     DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
-    const std::size_t need = cuda_backend_bytes_needed(fluid_x.size(), boundary_x.size(), geometry_.cell_count());
+    const std::size_t need = cuda_backend_bytes_needed(fluid_x.size(), boundary_x.size(), geometry_.cell_count(),
+                                                       config.warm_start > 0.0f);
     if (need > free_b) {
       throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
                                " MiB of device memory and " + device_name_ + " has " + std::to_string(free_b >> 20) +
@@ -326,9 +332,13 @@ class CudaBackend final : public Backend {
     for (uint32_t i = 0; i < n_; ++i) id[i] = i;
     upload(id_, id);
     delta_.resize(n_);
-    for (auto* b : {&alpha_, &lambda_, &density_, &divergence_, &carried_, &multiplier_sum_}) b->resize(n_);
-    std::vector<float> zeros(n_, 0.0f);
-    upload(multiplier_sum_, zeros);
+    for (auto* b : {&alpha_, &lambda_, &density_, &divergence_}) b->resize(n_);
+    // The warm start's two floats a particle only where it is on (8 bytes and their traffic in
+    // every density iteration otherwise).
+    if (config_.warm_start > 0.0f) {
+      carried_.resize(n_);
+      upload(multiplier_sum_, std::vector<float>(n_, 0.0f));
+    }
     scratch_id_.resize(n_);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
@@ -383,11 +393,13 @@ class CudaBackend final : public Backend {
       gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, id_.data(), scratch_id_.data(), n_);
       DFPBF_CUDA_LAUNCHED("gather_kernel<id>");
       id_.swap(scratch_id_);
-      // The warm start's sums follow their particles; divergence_ is free until the divergence
-      // solver writes it, so it serves as the gather's target.
-      gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, multiplier_sum_.data(), divergence_.data(), n_);
-      DFPBF_CUDA_LAUNCHED("gather_kernel<float>");
-      multiplier_sum_.swap(divergence_);
+      if (config_.warm_start > 0.0f) {
+        // The warm start's sums follow their particles; divergence_ is free until the divergence
+        // solver writes it, so it serves as the gather's target.
+        gather_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(perm, multiplier_sum_.data(), divergence_.data(), n_);
+        DFPBF_CUDA_LAUNCHED("gather_kernel<float>");
+        multiplier_sum_.swap(divergence_);
+      }
     }
     const GridView fluid{geometry_, xp_.data(), grid_.cell_start()};
     const GridView boundary{geometry_, bx_.data(), boundary_cell_start_.data()};
@@ -424,11 +436,10 @@ class CudaBackend final : public Backend {
   }
 
   void start_density_solve(float omega) override {
-    if (n_ == 0) return;
+    if (n_ == 0 || config_.warm_start <= 0.0f) return;
     carry_multipliers_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(carried_.data(), multiplier_sum_.data(), n_,
                                                                        config_.warm_start);
     DFPBF_CUDA_LAUNCHED("carry_multipliers_kernel");
-    if (config_.warm_start <= 0.0f) return;
     // The carried multipliers' correction, as one more Jacobi iteration would apply it.
     const Neighbourhood nb = neighbourhood();
     const TensileCorrection none{0.0f, 1.0f, 0.0f};

@@ -31,13 +31,15 @@ class DeviceBuffer {
     if (n > 0) DFPBF_CUDA_CHECK(cudaMalloc(reinterpret_cast<void**>(&ptr_), n * sizeof(T)));
     size_ = capacity_ = n;
   }
-  // At least n elements, with 25 % slack on growth (contents not kept).
+  // At least n elements, with 1/16 slack on growth (contents not kept). The neighbour rows are
+  // most of the device memory, so their slack is a fair share of it (25 % cost 30 bytes a
+  // particle); a reallocation when a row total outgrows 1/16 costs one cudaFree/cudaMalloc.
   void grow(std::size_t n) {
     if (n <= capacity_ && ptr_) {
       size_ = n;
       return;
     }
-    const std::size_t cap = n + n / 4 + 64;
+    const std::size_t cap = n + n / 16 + 64;
     release();
     DFPBF_CUDA_CHECK(cudaMalloc(reinterpret_cast<void**>(&ptr_), cap * sizeof(T)));
     capacity_ = cap;
