@@ -66,6 +66,7 @@ add_library(dfpbf_engine STATIC
   host/engine/lattice_volume.cpp
   host/engine/simulation.cpp
   host/engine/wind_schedule.cpp
+  host/engine/cuda_tuning.cpp
   host/engine/backend_factory.cpp)
 target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)

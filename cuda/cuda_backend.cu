@@ -21,6 +21,7 @@
 #include "cuda/warp_lanes.cuh"
 #include "cuda/wind_kernel.cuh"
 #include "engine/counting_sort_grid_cpu.h"
+#include "engine/cuda_tuning.h"
 
 #include <cub/device/device_scan.cuh>
 
@@ -342,12 +343,12 @@ class CudaBackend final : public Backend {
     scratch_id_.resize(n_);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
-    lanes_ = choose_lanes();
-    // DFPBF_CUDA_DETERMINISTIC=0 skips the per-cell ordering of the sort, to measure its cost.
-    if (const char* d = std::getenv("DFPBF_CUDA_DETERMINISTIC"); d && std::string(d) == "0") {
-      deterministic_ = false;
-      grid_.set_deterministic(false);
-    }
+    // DFPBF_CUDA_LANES and DFPBF_CUDA_DETERMINISTIC (host/engine/cuda_tuning.h); the latter's 0
+    // skips the per-cell ordering of the sort, to measure its cost.
+    const CudaTuning tuning = cuda_tuning_from_environment();
+    lanes_ = tuning.lanes;
+    deterministic_ = tuning.deterministic;
+    grid_.set_deterministic(deterministic_);
     partial_.resize(blocks_for(n_ * static_cast<uint32_t>(lanes_)) + 1);
     total_.resize(1);
     control_.resize(1);
@@ -704,15 +705,6 @@ class CudaBackend final : public Backend {
 
   // Threads a particle for the neighbour-walking kernels: DFPBF_CUDA_LANES (1, 2, 4, 8 or 16)
   // when set, for measurements; otherwise 4 (bench/RESULTS.md has the comparison).
-  static int choose_lanes() {
-    const char* env = std::getenv("DFPBF_CUDA_LANES");
-    if (!env || !*env) return 4;
-    const std::string v = env;
-    for (int l : {1, 2, 4, 8, 16})
-      if (v == std::to_string(l)) return l;
-    throw std::runtime_error("DFPBF_CUDA_LANES: expected 1, 2, 4, 8 or 16 (threads a particle), got '" + v + "'");
-  }
-
   // Calls f(std::integral_constant<int, L>) for the chosen L, so that each kernel is compiled
   // for every lane count and launched with the one in use.
   template <class F>

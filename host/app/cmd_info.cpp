@@ -1,5 +1,6 @@
 // dfpbf info: what this build can do and what it finds on this machine.
 #include "app/commands.h"
+#include "engine/cuda_tuning.h"
 #include "engine/device_query.h"
 
 #if defined(DFPBF_HAVE_RENDER)
@@ -9,6 +10,7 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace dfpbf::app {
 
@@ -26,6 +28,13 @@ int info_command() {
     for (const GpuDevice& d : q.devices)
       std::printf("        device %d: %s, compute %d.%d, %.1f GiB (%.1f GiB free)\n", d.index, d.name.c_str(),
                   d.compute_major, d.compute_minor, d.total_memory / 1073741824.0, d.free_memory / 1073741824.0);
+    try {
+      const CudaTuning t = cuda_tuning_from_environment();
+      std::printf("        %d threads a particle (DFPBF_CUDA_LANES), %s (DFPBF_CUDA_DETERMINISTIC)\n", t.lanes,
+                  t.deterministic ? "deterministic" : "not deterministic");
+    } catch (const std::invalid_argument& e) {
+      std::printf("        %s\n", e.what());
+    }
   }
   std::printf("methods: pbf, rpbf, dfpbf, rdfpbf\n");
 #if defined(DFPBF_HAVE_RENDER)

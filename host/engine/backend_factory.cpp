@@ -2,8 +2,11 @@
 
 #include "engine/cpu_backend.h"
 #include "engine/cuda_backend.h"
+#include "engine/cuda_tuning.h"
 #include "engine/device_query.h"
 #include "engine/simulation.h"
+
+#include <stdexcept>
 
 namespace dfpbf {
 
@@ -39,6 +42,12 @@ BackendChoice make_backend(const std::string& which, const Scene& scene, const I
     return {make_cpu(scene, initial), "cpu backend (auto: " + q.error + ")"};
   }
 #if defined(DFPBF_HAVE_CUDA)
+  // A bad DFPBF_CUDA_* value is the user's mistake, not the GPU's: an error with auto too.
+  try {
+    (void)cuda_tuning_from_environment();
+  } catch (const std::invalid_argument& e) {
+    throw BackendError(e.what());
+  }
   try {
     constexpr int device = 0;
     auto b = make_cuda_backend(make_engine_config(scene), to_vec3s(initial.fluid_positions),

@@ -1,0 +1,53 @@
+// The CUDA backend's environment settings (host/engine/cuda_tuning.h), checked without a GPU.
+#include "engine/cuda_tuning.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace dfpbf {
+namespace {
+
+std::string message_of(const char* lanes, const char* deterministic) {
+  try {
+    cuda_tuning_from(lanes, deterministic);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CudaTuning, UnsetMeansTheDefaults) {
+  for (const char* unset : {static_cast<const char*>(nullptr), ""}) {
+    const CudaTuning t = cuda_tuning_from(unset, unset);
+    EXPECT_EQ(t.lanes, 4);
+    EXPECT_TRUE(t.deterministic);
+  }
+}
+
+TEST(CudaTuning, EveryAllowedLaneCountIsTaken) {
+  for (int l : {1, 2, 4, 8, 16}) EXPECT_EQ(cuda_tuning_from(std::to_string(l).c_str(), nullptr).lanes, l);
+}
+
+TEST(CudaTuning, DeterminismCanBeSwitchedOffAndOn) {
+  EXPECT_FALSE(cuda_tuning_from(nullptr, "0").deterministic);
+  EXPECT_TRUE(cuda_tuning_from(nullptr, "1").deterministic);
+}
+
+TEST(CudaTuning, BadValuesNameTheVariableTheChoicesAndTheValue) {
+  for (const char* bad : {"3", "32", "0", "four", " 4", "4x"}) {
+    const std::string m = message_of(bad, nullptr);
+    EXPECT_NE(m.find("DFPBF_CUDA_LANES"), std::string::npos) << bad;
+    EXPECT_NE(m.find("1, 2, 4, 8 or 16"), std::string::npos) << m;
+    EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
+  }
+  for (const char* bad : {"2", "yes", "off", "00"}) {
+    const std::string m = message_of(nullptr, bad);
+    EXPECT_NE(m.find("DFPBF_CUDA_DETERMINISTIC"), std::string::npos) << bad;
+    EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace dfpbf
