@@ -703,8 +703,6 @@ class CudaBackend final : public Backend {
         cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, a.data(), a.data(), static_cast<int>(n_ + 1), stream_));
   }
 
-  // Threads a particle for the neighbour-walking kernels: DFPBF_CUDA_LANES (1, 2, 4, 8 or 16)
-  // when set, for measurements; otherwise 4 (bench/RESULTS.md has the comparison).
   // Calls f(std::integral_constant<int, L>) for the chosen L, so that each kernel is compiled
   // for every lane count and launched with the one in use.
   template <class F>

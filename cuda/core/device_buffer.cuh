@@ -32,8 +32,8 @@ class DeviceBuffer {
     size_ = capacity_ = n;
   }
   // At least n elements, with 1/16 slack on growth (contents not kept). The neighbour rows are
-  // most of the device memory, so their slack is a fair share of it (25 % cost 30 bytes a
-  // particle); a reallocation when a row total outgrows 1/16 costs one cudaFree/cudaMalloc.
+  // most of the device memory, so a quarter of slack (as before) was tens of bytes a particle;
+  // a reallocation when a row total outgrows 1/16 costs one cudaFree/cudaMalloc.
   void grow(std::size_t n) {
     if (n <= capacity_ && ptr_) {
       size_ = n;
