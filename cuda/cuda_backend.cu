@@ -288,6 +288,13 @@ class CudaBackend final : public Backend {
       : config_(config),
         geometry_(make_solver_grid(config.container_min, config.container_max, config.kernel.h)),
         n_(static_cast<uint32_t>(fluid_x.size())) {
+    // DFPBF_CUDA_LANES and DFPBF_CUDA_DETERMINISTIC (host/engine/cuda_tuning.h), first, so that a
+    // bad value stops the run before any set-up; the latter's 0 skips the per-cell ordering of the
+    // sort, to measure its cost.
+    const CudaTuning tuning = cuda_tuning_from_environment();
+    lanes_ = tuning.lanes;
+    deterministic_ = tuning.deterministic;
+    grid_.set_deterministic(deterministic_);
     DFPBF_CUDA_CHECK(cudaSetDevice(device));
     cudaDeviceProp prop{};
     DFPBF_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
@@ -343,12 +350,6 @@ class CudaBackend final : public Backend {
     scratch_id_.resize(n_);
     fluid_offsets_.resize(n_ + 1);
     boundary_offsets_.resize(n_ + 1);
-    // DFPBF_CUDA_LANES and DFPBF_CUDA_DETERMINISTIC (host/engine/cuda_tuning.h); the latter's 0
-    // skips the per-cell ordering of the sort, to measure its cost.
-    const CudaTuning tuning = cuda_tuning_from_environment();
-    lanes_ = tuning.lanes;
-    deterministic_ = tuning.deterministic;
-    grid_.set_deterministic(deterministic_);
     partial_.resize(blocks_for(n_ * static_cast<uint32_t>(lanes_)) + 1);
     total_.resize(1);
     control_.resize(1);

@@ -2,7 +2,6 @@
 
 #include "engine/cpu_backend.h"
 #include "engine/cuda_backend.h"
-#include "engine/cuda_tuning.h"
 #include "engine/device_query.h"
 #include "engine/simulation.h"
 
@@ -42,18 +41,16 @@ BackendChoice make_backend(const std::string& which, const Scene& scene, const I
     return {make_cpu(scene, initial), "cpu backend (auto: " + q.error + ")"};
   }
 #if defined(DFPBF_HAVE_CUDA)
-  // A bad DFPBF_CUDA_* value is the user's mistake, not the GPU's: an error with auto too.
-  try {
-    (void)cuda_tuning_from_environment();
-  } catch (const std::invalid_argument& e) {
-    throw BackendError(e.what());
-  }
   try {
     constexpr int device = 0;
     auto b = make_cuda_backend(make_engine_config(scene), to_vec3s(initial.fluid_positions),
                                to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions), device);
     return {std::move(b), which == "cuda" ? "cuda backend, as asked" : "cuda backend (auto: a usable GPU was found)",
             device};
+  } catch (const std::invalid_argument& e) {
+    // A bad DFPBF_CUDA_* value (engine/cuda_tuning.h) is the user's mistake, not the GPU's: an
+    // error with auto too, not a fall-back to the CPU.
+    throw BackendError(e.what());
   } catch (const std::runtime_error& e) {
     if (which == "cuda") throw BackendError(e.what());
     return {make_cpu(scene, initial), std::string("cpu backend (auto: the GPU could not take the run: ") + e.what() + ")"};
