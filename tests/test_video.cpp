@@ -69,6 +69,16 @@ inline ShellResult shell(const std::string& cmd) { return dfpbf::test::run_shell
 bool on_path(const std::string& program) { return shell("command -v " + program + " >/dev/null").code == 0; }
 bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
 
+// Whether this OpenCV can open an MP4 writer at all (some builds have no video encoder: seen on
+// the GPU machine), asked independently of tools/make-video.py.
+bool cv2_writes_mp4() {
+  return shell("python3 -c \"import cv2, os, sys, tempfile\n"
+               "d = tempfile.mkdtemp(); f = os.path.join(d, 'p.mp4')\n"
+               "ok = any(cv2.VideoWriter(f, cv2.VideoWriter_fourcc(*c), 24, (16, 16)).isOpened() for c in ('avc1', 'mp4v'))\n"
+               "sys.exit(0 if ok else 1)\"")
+             .code == 0;
+}
+
 struct TempDir : dfpbf::test::TempDir {
   TempDir() : dfpbf::test::TempDir("dfpbf_video") {}
 };
@@ -358,6 +368,15 @@ TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
   }
   const ShellResult r = shell("python3 " DFPBF_SOURCE_DIR "/tools/make-video.py " + t / "frames" + " " + t / "v.mp4" +
                       " --fps 24");
+  if (!ffmpeg && !cv2_writes_mp4()) {
+    // Only an OpenCV without an MP4 encoder: the script must say so and leave nothing behind.
+    EXPECT_NE(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("OpenCV could open no MP4 writer"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("apt-get install ffmpeg"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(t / "v.mp4"));
+    EXPECT_FALSE(fs::exists(t / "v.mp4.partial"));
+    return;
+  }
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(t / "v.mp4"));
   EXPECT_FALSE(fs::exists(t / "v.mp4.partial"));

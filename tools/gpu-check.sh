@@ -3,9 +3,10 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes warm scale1m scale wind1m render
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes warm scale1m scale scale10m wind1m render
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests, lanes
-#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, wind1m times
+#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, scale10m
+#   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
 #   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
 #   frames) and runs tools/bench-render.sh into $OUT/render: tools/gpu-check.sh render)
@@ -139,6 +140,18 @@ if [ ${#radii[@]} -gt 0 ]; then
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
       note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
+  done
+fi
+
+if has scale10m; then
+  # The 9.8M dam break alone, in a window that ends before the fixed-step run's blow-up at step 53
+  # (seen on an H200; the dam-break front, up to 2 sqrt(g H) = 9 m/s, crosses about 4 particle
+  # diameters in a 0.005 s step), and the same scene at half the step (SCALE10M_DT picks them).
+  for dt in ${SCALE10M_DT:-0.005 0.0025}; do
+    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 40 --warmup 10 --set particle_radius=0.005 \
+      --set time.dt=$dt --csv "$OUT/bench-cuda-10m-dt$dt.csv" >"$OUT/bench-cuda-10m-dt$dt.log" 2>&1 &&
+      note "$(bench_line cuda-10m-dt$dt "$OUT/bench-cuda-10m-dt$dt.csv")" ||
+      note "10M dt=$dt: FAILED ($(tail -2 "$OUT/bench-cuda-10m-dt$dt.log" | tr '\n' ' '))"
   done
 fi
 

@@ -46,7 +46,8 @@ def with_opencv(cv2, paths, partial, fps):
             break
         writer.release()
     else:
-        raise RuntimeError("OpenCV could open no MP4 writer ('avc1' or 'mp4v')")
+        raise RuntimeError("OpenCV could open no MP4 writer ('avc1' or 'mp4v'): this OpenCV has no MP4 "
+                           "encoder; install ffmpeg (Debian: apt-get install ffmpeg)")
     for p in paths:
         img = cv2.imread(p)
         if img is None:
