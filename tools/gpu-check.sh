@@ -4,7 +4,8 @@
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
 #   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes warm scale1m scale scale10m wind1m render
-#   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests, lanes
+#   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
+#   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), lanes
 #   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, scale10m
 #   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
@@ -57,12 +58,12 @@ if has test; then
   (cd $BUILD && OMP_NUM_THREADS=2 timeout 300 ctest --output-on-failure -j8 >"$OUT/ctest.log" 2>&1)
   note "tests: $(grep -E 'tests passed' "$OUT/ctest.log" || echo 'no summary')"
   grep -E '\(Skipped\)|\(Failed\)' "$OUT/ctest.log" | sed 's/^/   /' | head -20
-  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' >"$OUT/gpu-tests.log" 2>&1)
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' --gtest_repeat="${GPU_TEST_REPEAT:-1}" >"$OUT/gpu-tests.log" 2>&1)
   note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
 fi
 
 if has gputest && ! has test; then
-  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' >"$OUT/gpu-tests.log" 2>&1)
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' --gtest_repeat="${GPU_TEST_REPEAT:-1}" >"$OUT/gpu-tests.log" 2>&1)
   note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
   grep -E '^\[  FAILED|Failure' -A3 "$OUT/gpu-tests.log" | head -30
 fi
