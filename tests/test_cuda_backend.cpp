@@ -131,7 +131,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
       // iteration starts from the positions the last one left, and nvcc's fused multiply-adds
       // make those differ from the CPU's in the last bits, which each over-relaxed Jacobi
       // iteration amplifies, so the bound grows tenfold an iteration (measured after 3: 2.8e-5 on
-      // densities by the correction itself, ~1e-2 here.
+      // an H100; 1.16e-4 on an H200 with PBF, 16 threads a particle).
       const double bound = 1e-5 * std::pow(10.0, it);
       EXPECT_LT(worst, bound) << "density, iteration " << it;
       RecordProperty(std::string("density_worst_") + lanes + "_" + to_string(method) + "_" + std::to_string(it),
@@ -376,8 +376,8 @@ TEST(Cuda, WindPhaseMatchesTheCpuBackend) {
     const float* b = &g.v[i].x;
     const float* v0 = &before.v[i].x;
     for (int k = 0; k < 3; ++k) {
-      // Ulps of the sum's larger operand: where v + Delta v nearly cancels, an ulp of Delta v is
-      // many ulps of the small result (seen on an H200: 8 "ulps" of the result).
+      // Ulps of the sum's larger operand: where v + Delta v nearly cancels, an ulp of v is many
+      // ulps of the small result (seen on an H200: 8 "ulps" of the result).
       const float mag = std::max({std::abs(a[k]), std::abs(v0[k]), 1e-3f});
       const float ulp = std::nextafter(mag, INFINITY) - mag;
       worst_ulps = std::max(worst_ulps, std::abs(static_cast<double>(a[k]) - b[k]) / ulp);

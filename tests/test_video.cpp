@@ -72,9 +72,10 @@ bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
 // Whether this OpenCV can open an MP4 writer at all (some builds have no video encoder: seen on
 // the GPU machine), asked independently of tools/make-video.py.
 bool cv2_writes_mp4() {
-  return shell("python3 -c \"import cv2, os, sys, tempfile\n"
+  return shell("python3 -c \"import cv2, os, shutil, sys, tempfile\n"
                "d = tempfile.mkdtemp(); f = os.path.join(d, 'p.mp4')\n"
                "ok = any(cv2.VideoWriter(f, cv2.VideoWriter_fourcc(*c), 24, (16, 16)).isOpened() for c in ('avc1', 'mp4v'))\n"
+               "shutil.rmtree(d)\n"
                "sys.exit(0 if ok else 1)\"")
              .code == 0;
 }
