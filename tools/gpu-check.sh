@@ -20,6 +20,10 @@ mkdir -p "$OUT"
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench scale1m)
 has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
+if ! [[ "${GPU_TEST_REPEAT:-1}" =~ ^[1-9][0-9]*$ ]]; then
+  echo "gpu-check: GPU_TEST_REPEAT must be a whole number of runs, 1 or more (got '$GPU_TEST_REPEAT')" >&2
+  exit 2
+fi
 summary=()
 # SUMMARY_FILE (optional) gets each line as it comes, so a run cut short keeps what it measured.
 note() { summary+=("$1"); echo "== $1"; [ -z "${SUMMARY_FILE:-}" ] || echo "$1" >>"$SUMMARY_FILE"; }
