@@ -3,10 +3,11 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest compare sanitize bench lanes warm scale1m scale scale10m wind1m render
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
-#   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), lanes
-#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M, 4M and 10M, scale10m
+#   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
+#   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
+#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M and 4M, scale10m
 #   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
 #   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
@@ -70,6 +71,14 @@ if has gputest && ! has test; then
   (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='Cuda*' --gtest_repeat="${GPU_TEST_REPEAT:-1}" >"$OUT/gpu-tests.log" 2>&1)
   note "gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/gpu-tests.log" | tr '\n' ' ')"
   grep -E '^\[  FAILED|Failure' -A3 "$OUT/gpu-tests.log" | head -30
+fi
+
+if has video; then
+  # The tests of dfpbf run's video and tools/make-video.py: which branch they check depends on
+  # whether the machine has ffmpeg and an OpenCV that writes MP4 (the GPU machine has neither).
+  (cd $BUILD && timeout 120 ctest -R '^(VideoCli|MakeVideoScript)\.' --output-on-failure >"$OUT/video-tests.log" 2>&1)
+  note "video tests: $(grep -E 'tests passed' "$OUT/video-tests.log" || echo 'no summary')"
+  grep -E '\(Skipped\)|\(Failed\)' "$OUT/video-tests.log" | sed 's/^/   /'
 fi
 
 if has compare; then
@@ -138,7 +147,8 @@ radii=()
 # below it) the 2 m block is 94.003 spacings, the sampler fits one more layer and the lattice
 # starts half a spacing from the floor (that run blew up in its first steps).
 has scale1m && radii=(0.010638298)
-has scale && radii=(0.0161290323 0.010638298 0.0067567568 0.005)
+# The 9.8M (r = 0.005) is scale10m's: it blows up at step 53 of this 60-step window.
+has scale && radii=(0.0161290323 0.010638298 0.0067567568)
 if [ ${#radii[@]} -gt 0 ]; then
   # The 73.4k dam break with a smaller radius: the same box and block.
   for r in "${radii[@]}"; do
