@@ -66,12 +66,12 @@ TEST(BenchTableScript, RowsCarryTheFiguresOfTheBenchCsv) {
   for (std::size_t k = 1; k < lines.size(); ++k) {
     if (lines[k].empty()) continue;
     const auto f = split(lines[k], ',');
-    median[f[col("phase")]] = std::stod(f[col("median_ms")]);
+    median[f.at(col("phase"))] = std::stod(f.at(col("median_ms")));
   }
   const auto first = split(lines[1], ',');
-  const long fluid = std::stol(first[col("fluid_particles")]);
-  const long boundary = std::stol(first[col("boundary_particles")]);
-  const double iterations = std::stod(first[col("mean_density_iterations")]);
+  const long fluid = std::stol(first.at(col("fluid_particles")));
+  const long boundary = std::stol(first.at(col("boundary_particles")));
+  const double iterations = std::stod(first.at(col("mean_density_iterations")));
 
   const CommandResult r = run_shell(kScript + t / "b.csv" + " " + t / "b.csv");
   ASSERT_EQ(r.code, 0) << r.output;
