@@ -98,6 +98,21 @@ TEST(BenchTableScript, RowsCarryTheFiguresOfTheBenchCsv) {
   EXPECT_TRUE(near(c[10], median.at("grid"))) << c[10];
   const double rate = fluid / (median.at("total") * 1e-3);
   EXPECT_LE(std::fabs(std::stod(c[11]) - rate), 5e-3 * rate) << c[11];
+
+  // The one-line form tools/gpu-check.sh prints: the label, the counts and the step to 3 decimals.
+  const CommandResult line = run_shell(kScript + "--summary-line cpu-default " + t / "b.csv");
+  ASSERT_EQ(line.code, 0) << line.output;
+  std::istringstream words(line.output);
+  std::string label, w_fluid, w_bnd, w_step;
+  long n_fluid = 0, n_bnd = 0;
+  double step = 0;
+  words >> label >> w_fluid >> n_fluid >> w_bnd >> n_bnd >> w_step >> step;
+  EXPECT_EQ(label, "cpu-default");
+  EXPECT_EQ(n_fluid, fluid);
+  EXPECT_EQ(n_bnd, boundary);
+  EXPECT_EQ(w_step, "step");
+  EXPECT_LE(std::fabs(step - median.at("total")), 5e-4 + 1e-9) << line.output;
+  EXPECT_EQ(run_shell(kScript + "--summary-line only-a-label").code, 2);
 }
 
 TEST(BenchTableScript, RefusesWhatIsNotABenchCsvByFileLineAndColumn) {

@@ -3,6 +3,7 @@
 columns bench/RESULTS.md uses, so a GPU run's figures go into the results file as measured.
 
   python3 tools/bench-table.py OUT/bench-cuda-73k.csv OUT/bench-cuda-r*.csv
+  python3 tools/bench-table.py --summary-line LABEL FILE.csv   # one line of every phase (gpu-check's summary)
 
 Each row: the file's name, backend, fluid and boundary particles, timed steps, the median step,
 the mean density iterations, the median density iteration and the bare neighbour pass (and the
@@ -62,7 +63,25 @@ def read(path):
            ("fluid_particles", "boundary_particles", "steps", "mean_density_iterations")}
     if medians["total"] <= 0:
         raise BadInput(f"{path}: the phase 'total' has median_ms {medians['total']}: expected a time above 0")
+    run["mean_velocity_iterations"] = (number(path, 2, "mean_velocity_iterations", first["mean_velocity_iterations"])
+                                       if "mean_velocity_iterations" in first else float("nan"))
     return first["backend"], run, medians
+
+
+def summary_line(label, path):
+    """Every phase of one run on one line, for tools/gpu-check.sh's summary table."""
+    _, run, m = read(path)
+    for p in ("alpha", "density", "viscosity", "divergence", "wind"):
+        if p not in m:
+            raise BadInput(f"{path}: no row for the phase '{p}' (expected a CSV written by `dfpbf bench --csv`)")
+    fluid = int(run["fluid_particles"])
+    return (f"{label:>14} fluid {fluid:>9} bnd {int(run['boundary_particles']):>9} "
+            f"step {m['total']:8.3f} ms  grid {m['grid']:7.3f} alpha {m['alpha']:6.3f} dens {m['density']:8.3f} "
+            f"({run['mean_density_iterations']:5.2f} it, {m['density_per_iteration']:6.3f}/it) "
+            f"visc {m['viscosity']:6.3f} div {m['divergence']:7.3f} ({run['mean_velocity_iterations']:4.2f} it) "
+            f"wind {m['wind']:6.3f} ({100 * m['wind'] / m['total']:.2f} %)  "
+            f"{fluid / (m['total'] * 1e-3):.3g} particle-steps/s  bare {m['bare_neighbour_pass']:.3f} ms  "
+            f"{m.get('device_bytes_per_fluid_particle', 0.0):.0f} B/particle")
 
 
 def sig(x, digits=4):
@@ -86,6 +105,16 @@ def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__.strip(), file=sys.stdout if argv else sys.stderr)
         return 0 if argv else 2
+    if argv[0] == "--summary-line":
+        if len(argv) != 3:
+            print("bench-table: --summary-line takes a label and one CSV file", file=sys.stderr)
+            return 2
+        try:
+            print(summary_line(argv[1], argv[2]))
+        except BadInput as e:
+            print(f"bench-table: {e}", file=sys.stderr)
+            return 2
+        return 0
     header = ["file", "backend", "fluid", "boundary", "steps", "step, ms", "density iterations (mean)",
               "ms an iteration", "bare pass, ms", "iteration / bare pass", "grid, ms",
               "fluid particle-steps/s", "device B / fluid particle"]

@@ -106,18 +106,7 @@ JSON
 fi
 
 bench_line() {  # scene-label csv
-  python3 - "$1" "$2" <<'PY'
-import csv, sys
-d = {r["phase"]: r for r in csv.DictReader(open(sys.argv[2]))}
-t = d["total"]
-f = lambda k: float(d[k]["median_ms"])
-print(f"{sys.argv[1]:>14} fluid {int(t['fluid_particles']):>9} bnd {int(t['boundary_particles']):>9} "
-      f"step {f('total'):8.3f} ms  grid {f('grid'):7.3f} alpha {f('alpha'):6.3f} dens {f('density'):8.3f} "
-      f"({float(t['mean_density_iterations']):5.2f} it, {f('density_per_iteration'):6.3f}/it) visc {f('viscosity'):6.3f} "
-      f"div {f('divergence'):7.3f} ({float(t['mean_velocity_iterations']):4.2f} it) wind {f('wind'):6.3f} "
-      f"({100 * f('wind') / f('total'):.2f} %)  "
-      f"{int(t['fluid_particles']) / (f('total') * 1e-3):.3g} particle-steps/s  bare {f('bare_neighbour_pass'):.3f} ms  {f('device_bytes_per_fluid_particle'):.0f} B/particle")
-PY
+  python3 tools/bench-table.py --summary-line "$1" "$2"
 }
 
 if has bench; then
