@@ -21,6 +21,14 @@ mkdir -p "$OUT"
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench scale1m)
 has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
+# A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render)
+for s in "${stages[@]}"; do
+  if ! [[ " ${known[*]} " == *" $s "* ]]; then
+    echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
+    exit 2
+  fi
+done
 if ! [[ "${GPU_TEST_REPEAT:-1}" =~ ^[1-9][0-9]*$ ]]; then
   echo "gpu-check: GPU_TEST_REPEAT must be a whole number of runs, 1 or more (got '$GPU_TEST_REPEAT')" >&2
   exit 2
@@ -56,6 +64,11 @@ build_stage() {
   $BIN info | tee "$OUT/info.log"
 }
 if has build || { has render && [ ! -x $BIN ]; }; then build_stage; fi
+# Every other stage runs the CUDA build: without one it would log "no such file" per command.
+if [ ! -x $BIN ]; then
+  echo "gpu-check: $BIN is missing: add the build stage (tools/gpu-check.sh build ${stages[*]})" >&2
+  exit 2
+fi
 
 if has test; then
   # Eight test processes with 2 OpenMP threads each: with 16 threads each, the CPU tests spin
