@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -33,6 +34,39 @@ TEST(GpuCheckScript, AnUnknownStageStopsItBeforeAnyStage) {
   // Refused before the build stage ran, and no summary that looks like a finished run.
   EXPECT_EQ(r.output.find("summary"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(t / "out/configure.log"));
+}
+
+TEST(GpuCheckScript, TwoStagesInOneArgumentAreNotTakenForOne) {
+  TempDir t;
+  const CommandResult r = run_shell(script_in_fresh_tree(t) + " 'scale scale10m'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown stage 'scale scale10m'"), std::string::npos) << r.output;
+}
+
+// Every stage the usage comment at the top of the script names is one the script accepts (it gets
+// as far as the missing-build refusal, or for the stages that build, the failed build of an empty
+// tree), so the documented list and the checked one agree.
+TEST(GpuCheckScript, EveryDocumentedStageIsAccepted) {
+  const std::string text = dfpbf::test::read_file(DFPBF_SOURCE_DIR "/tools/gpu-check.sh");
+  const std::string marker = "stages: ";
+  const auto a = text.find(marker);
+  ASSERT_NE(a, std::string::npos) << "no 'stages: ' in the usage comment";
+  std::istringstream names(text.substr(a + marker.size(), text.find('\n', a) - a - marker.size()));
+  int count = 0;
+  for (std::string stage; names >> stage; ++count) {
+    TempDir t;
+    const CommandResult r = run_shell(script_in_fresh_tree(t) + " " + stage);
+    EXPECT_EQ(r.output.find("unknown stage"), std::string::npos) << stage << ": " << r.output;
+    if (stage == "build" || stage == "render") {
+      // These two build first; in a tree with no sources the build fails, and says so.
+      EXPECT_EQ(r.code, 1) << stage << ": " << r.output;
+      EXPECT_NE(r.output.find("build: FAILED"), std::string::npos) << stage << ": " << r.output;
+    } else {
+      EXPECT_EQ(r.code, 2) << stage << ": " << r.output;
+      EXPECT_NE(r.output.find("is missing"), std::string::npos) << stage << ": " << r.output;
+    }
+  }
+  EXPECT_GE(count, 10) << "the usage comment's stage list was not read";
 }
 
 TEST(GpuCheckScript, ARepeatCountThatIsNotAWholeNumberIsRefused) {

@@ -20,11 +20,12 @@ OUT=${OUT:-/tmp/dfpbf-gpu-out}
 mkdir -p "$OUT"
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(build test compare sanitize bench scale1m)
-has() { local s; for s in "${stages[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
+in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
+has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
 known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render)
 for s in "${stages[@]}"; do
-  if ! [[ " ${known[*]} " == *" $s "* ]]; then
+  if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
     exit 2
   fi
