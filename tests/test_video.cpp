@@ -69,8 +69,8 @@ inline ShellResult shell(const std::string& cmd) { return dfpbf::test::run_shell
 bool on_path(const std::string& program) { return shell("command -v " + program + " >/dev/null").code == 0; }
 bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
 
-// Whether this OpenCV can open an MP4 writer at all (some builds have no video encoder: seen on
-// the GPU machine), asked independently of tools/make-video.py.
+// Whether this OpenCV can open an MP4 writer at all for a file named *.mp4 (a build without a
+// video encoder cannot), asked independently of tools/make-video.py.
 bool cv2_writes_mp4() {
   return shell("python3 -c \"import cv2, os, shutil, sys, tempfile\n"
                "d = tempfile.mkdtemp(); f = os.path.join(d, 'p.mp4')\n"
@@ -375,12 +375,12 @@ TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
     EXPECT_NE(r.output.find("OpenCV could open no MP4 writer"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("apt-get install ffmpeg"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(t / "v.mp4"));
-    EXPECT_FALSE(fs::exists(t / "v.mp4.partial"));
+    EXPECT_FALSE(fs::exists(t / "v.partial.mp4"));
     return;
   }
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(t / "v.mp4"));
-  EXPECT_FALSE(fs::exists(t / "v.mp4.partial"));
+  EXPECT_FALSE(fs::exists(t / "v.partial.mp4"));
   EXPECT_GT(fs::file_size(t / "v.mp4"), 100u);
   if (ffmpeg) {
     EXPECT_NE(r.output.find("libx264"), std::string::npos) << r.output;
@@ -390,6 +390,44 @@ TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
   } else {
     EXPECT_NE(r.output.find("OpenCV"), std::string::npos) << r.output;
   }
+}
+
+// The OpenCV branch on a machine that has ffmpeg too: ffmpeg is hidden from the PATH. Its
+// partial file used to be v.mp4.partial, for which OpenCV (choosing the container by extension)
+// opens no writer, so the branch failed wherever it ran; the video is read back and counted.
+TEST(MakeVideoScript, MakesAVideoWithOpenCvWhenFfmpegIsNotOnThePath) {
+  if (!have_cv2()) GTEST_SKIP() << "Python's OpenCV (cv2) is not installed";
+  if (!cv2_writes_mp4()) GTEST_SKIP() << "this OpenCV opens no MP4 writer (checked on p.mp4)";
+  TempDir t;
+  fs::create_directories(t / "frames");
+  constexpr int W = 81, H = 47, N = 5;  // odd: the script pads to 82 x 48
+  for (int k = 0; k < N; ++k) {
+    std::vector<uint8_t> px(std::size_t(W) * H * 4, 255);
+    for (std::size_t i = 0; i < px.size(); i += 4) px[i] = static_cast<uint8_t>(50 * k);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    write_png_rgba(t / ("frames/" + std::string(name)), W, H, px, false);
+  }
+  const std::string python = shell("python3 -c 'import sys; print(sys.executable)'").output;
+  ASSERT_FALSE(python.empty());
+  const std::string py = python.substr(0, python.find('\n'));
+  const ShellResult r = shell("PATH=/nonexistent-dfpbf " + py + " " DFPBF_SOURCE_DIR "/tools/make-video.py " +
+                              t / "frames" + " " + t / "v.mp4" + " --fps 24");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("through OpenCV"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "v.partial.mp4"));
+  ASSERT_TRUE(fs::exists(t / "v.mp4"));
+  // Decode it: every frame is there, at the padded size.
+  const ShellResult back = shell(py + " -c \"import cv2, sys\n"
+                                 "c = cv2.VideoCapture(sys.argv[1]); n = 0; size = None\n"
+                                 "while True:\n"
+                                 "    ok, f = c.read()\n"
+                                 "    if not ok: break\n"
+                                 "    n += 1; size = f.shape[:2]\n"
+                                 "print('frames=%d size=%dx%d' % (n, size[1] if size else 0, size[0] if size else 0))\" " +
+                                 t / "v.mp4");
+  ASSERT_EQ(back.code, 0) << back.output;
+  EXPECT_NE(back.output.find("frames=5 size=82x48"), std::string::npos) << back.output;
 }
 
 TEST(MakeVideoScript, NamesBothToolsWhenNeitherIsThere) {

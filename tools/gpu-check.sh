@@ -89,7 +89,8 @@ fi
 
 if has video; then
   # The tests of dfpbf run's video and tools/make-video.py: which branch they check depends on
-  # whether the machine has ffmpeg and an OpenCV that writes MP4 (the GPU machine has neither).
+  # whether the machine has ffmpeg and an OpenCV that writes MP4 (the GPU machine has no ffmpeg;
+  # its Python, /opt/torch/.venv, has OpenCV 5.0.0, which does).
   (cd $BUILD && timeout 120 ctest -R '^(VideoCli|MakeVideoScript)\.' --output-on-failure >"$OUT/video-tests.log" 2>&1)
   note "video tests: $(grep -E 'tests passed' "$OUT/video-tests.log" || echo 'no summary')"
   grep -E '\(Skipped\)|\(Failed\)' "$OUT/video-tests.log" | sed 's/^/   /'

@@ -6,7 +6,9 @@
 With ffmpeg on the PATH: H.264 (libx264), yuv420p, even dimensions, +faststart (plays in a
 browser). Without it, Python's OpenCV (cv2.VideoWriter, codec 'avc1' = H.264 where the OpenCV
 build has it, else 'mp4v' = MPEG-4 Part 2); the codec used is printed. Neither: exit 2 with a
-message naming both. The video is written as OUT.mp4.partial and renamed when complete.
+message naming both. The video is written as OUT.partial.mp4 (OUT without its .mp4, then
+.partial.mp4) and renamed when complete: the name says it is unfinished and still ends in .mp4,
+because OpenCV picks the container from the extension and opens no writer for 'x.mp4.partial'.
 """
 import argparse
 import os
@@ -21,6 +23,12 @@ FRAME = re.compile(r"^frame_(\d{5})\.png$")
 def frames_in(folder):
     names = sorted(n for n in os.listdir(folder) if FRAME.match(n))
     return [os.path.join(folder, n) for n in names]
+
+
+def partial_name(out):
+    """video.mp4 -> video.partial.mp4 (and clip -> clip.partial.mp4): ends in .mp4 for OpenCV."""
+    root, ext = os.path.splitext(out)
+    return (root if ext.lower() == ".mp4" else out) + ".partial.mp4"
 
 
 def with_ffmpeg(ffmpeg, folder, partial, fps):
@@ -76,7 +84,7 @@ def main():
     if not paths:
         print("make-video: no frame_NNNNN.png in %s" % a.frames_dir, file=sys.stderr)
         return 2
-    partial = a.out + ".partial"
+    partial = partial_name(a.out)
     ffmpeg = shutil.which("ffmpeg")
     cv2 = None
     if not ffmpeg:
