@@ -354,19 +354,25 @@ TEST(VideoCli, InterruptedRunLeavesOnlyCompleteFrames) {
 
 // --- tools/make-video.py --------------------------------------------------------------------
 
-TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
-  const bool ffmpeg = on_path("ffmpeg"), cv2 = have_cv2();
-  if (!ffmpeg && !cv2) GTEST_SKIP() << "neither ffmpeg (not on the PATH) nor Python's OpenCV (no cv2) is available";
-  TempDir t;
-  fs::create_directories(t / "frames");
-  constexpr int W = 81, H = 47, N = 6;  // odd: the script pads
-  for (int k = 0; k < N; ++k) {
+// n frames of 81 x 47 (odd both ways: the script pads to 82 x 48), frame_00000.png on, each a
+// different red so that the encoder has change to encode.
+void write_odd_sized_frames(const std::string& dir, int n) {
+  constexpr int W = 81, H = 47;
+  fs::create_directories(dir);
+  for (int k = 0; k < n; ++k) {
     std::vector<uint8_t> px(std::size_t(W) * H * 4, 255);
     for (std::size_t i = 0; i < px.size(); i += 4) px[i] = static_cast<uint8_t>(40 * k);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", k);
-    write_png_rgba(t / ("frames/" + std::string(name)), W, H, px, false);
+    write_png_rgba(dir + "/" + name, W, H, px, false);
   }
+}
+
+TEST(MakeVideoScript, MakesAVideoFromAFramesFolder) {
+  const bool ffmpeg = on_path("ffmpeg"), cv2 = have_cv2();
+  if (!ffmpeg && !cv2) GTEST_SKIP() << "neither ffmpeg (not on the PATH) nor Python's OpenCV (no cv2) is available";
+  TempDir t;
+  write_odd_sized_frames(t / "frames", 6);
   const ShellResult r = shell("python3 " DFPBF_SOURCE_DIR "/tools/make-video.py " + t / "frames" + " " + t / "v.mp4" +
                       " --fps 24");
   if (!ffmpeg && !cv2_writes_mp4()) {
@@ -399,15 +405,7 @@ TEST(MakeVideoScript, MakesAVideoWithOpenCvWhenFfmpegIsNotOnThePath) {
   if (!have_cv2()) GTEST_SKIP() << "Python's OpenCV (cv2) is not installed";
   if (!cv2_writes_mp4()) GTEST_SKIP() << "this OpenCV opens no MP4 writer (checked on p.mp4)";
   TempDir t;
-  fs::create_directories(t / "frames");
-  constexpr int W = 81, H = 47, N = 5;  // odd: the script pads to 82 x 48
-  for (int k = 0; k < N; ++k) {
-    std::vector<uint8_t> px(std::size_t(W) * H * 4, 255);
-    for (std::size_t i = 0; i < px.size(); i += 4) px[i] = static_cast<uint8_t>(50 * k);
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", k);
-    write_png_rgba(t / ("frames/" + std::string(name)), W, H, px, false);
-  }
+  write_odd_sized_frames(t / "frames", 5);
   const std::string python = shell("python3 -c 'import sys; print(sys.executable)'").output;
   ASSERT_FALSE(python.empty());
   const std::string py = python.substr(0, python.find('\n'));
