@@ -428,6 +428,23 @@ TEST(MakeVideoScript, MakesAVideoWithOpenCvWhenFfmpegIsNotOnThePath) {
   EXPECT_NE(back.output.find("frames=5 size=82x48"), std::string::npos) << back.output;
 }
 
+// An output folder that is not there, or an output that is a folder, is refused before any
+// encoder runs (through OpenCV it used to read as "this OpenCV has no MP4 encoder").
+TEST(MakeVideoScript, RefusesAnOutputItCannotWrite) {
+  TempDir t;
+  write_odd_sized_frames(t / "frames", 2);
+  const std::string script = "python3 " DFPBF_SOURCE_DIR "/tools/make-video.py " + t / "frames" + " ";
+  ShellResult r = shell(script + t / "missing/v.mp4");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot write " + t / "missing/v.mp4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "missing"));
+  r = shell(script + t / "frames");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is a folder"), std::string::npos) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(t / "frames"), fs::directory_iterator{}), 2);
+}
+
 TEST(MakeVideoScript, NamesBothToolsWhenNeitherIsThere) {
   if (have_cv2()) GTEST_SKIP() << "Python's OpenCV is installed: the script would use it";
   TempDir t;

@@ -84,6 +84,17 @@ def main():
     if not paths:
         print("make-video: no frame_NNNNN.png in %s" % a.frames_dir, file=sys.stderr)
         return 2
+    # Checked here: OpenCV only says it opened no writer, which would read as a missing encoder.
+    folder = os.path.dirname(os.path.abspath(a.out))
+    if os.path.isdir(a.out):
+        print("make-video: %s is a folder; give the video's file name (OUT.mp4)" % a.out, file=sys.stderr)
+        return 2
+    if not os.path.isdir(folder):
+        print("make-video: cannot write %s: the folder %s does not exist" % (a.out, folder), file=sys.stderr)
+        return 2
+    if not os.access(folder, os.W_OK):
+        print("make-video: cannot write %s: the folder %s is not writable" % (a.out, folder), file=sys.stderr)
+        return 2
     partial = partial_name(a.out)
     ffmpeg = shutil.which("ffmpeg")
     cv2 = None
