@@ -38,6 +38,7 @@ int bench_command(const BenchOptions& o) {
   std::printf("dfpbf bench: scene '%s', %zu fluid + %u boundary particles, method %s, backend %s\n",
               scene.name.c_str(), initial.fluid_positions.size(), boundary_count, to_string(scene.solver.method),
               backend_name.c_str());
+  for (const std::string& line : prepared.sampling_notes) std::printf("  %s\n", line.c_str());
   std::printf("  %s\n", describe_wind(scene.wind).c_str());
   if (time_steps) std::printf("  %d warm-up steps, then %ld timed steps\n", o.warmup, steps);
   if (time_frames)

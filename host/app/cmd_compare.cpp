@@ -21,6 +21,7 @@ int compare_command(const CompareOptions& o) {
 
   std::printf("dfpbf compare: scene '%s', %zu fluid particles, method %s, engine %s vs double-precision reference\n",
               scene.name.c_str(), initial.fluid_positions.size(), to_string(scene.solver.method), backend_name.c_str());
+  for (const std::string& line : prepared.sampling_notes) std::printf("%s\n", line.c_str());
   std::printf("%s\n", describe_wind(scene.wind).c_str());
   std::printf("tolerance: largest position difference <= %g m (%g particle radii)\n", tolerance, o.tolerance_radii);
   std::printf("%5s %12s %12s %14s %14s %9s %9s\n", "step", "max_diff_m", "mean_diff_m", "engine_err", "reference_err",

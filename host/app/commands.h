@@ -33,6 +33,7 @@ struct PreparedRun {
   std::string backend_note;
   uint32_t boundary_count = 0;
   int cuda_device = -1;  // the CUDA backend's device, -1 on the CPU
+  std::vector<std::string> sampling_notes;  // a line a fluid block: its particles and volume
   std::unique_ptr<Simulation> sim;
 };
 PreparedRun prepare_run(const SceneOptions& o);

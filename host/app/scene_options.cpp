@@ -26,8 +26,7 @@ PreparedRun prepare_run(const SceneOptions& o) {
   PreparedRun r;
   r.scene = load_scene_with_options(o);
   r.initial = sample_scene(r.scene);
-  for (const std::string& w : wall_gap_warnings(r.scene))
-    std::fprintf(stderr, "warning: %s: %s\n", r.scene.source_path.c_str(), w.c_str());
+  r.sampling_notes = describe_fluid_sampling(r.initial);
   BackendChoice choice = make_backend(o.backend, r.scene, r.initial);
   r.backend_name = choice.backend->name();
   r.backend_note = choice.note;

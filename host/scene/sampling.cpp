@@ -1,7 +1,9 @@
-// Fluid lattices and box-surface lattices (sampling.h, docs/scenes.md "Sampling"). Engine and
-// reference both start from these positions, so the order of the points is fixed and documented:
-// x varies fastest, then y, then z.
+// The fluid lattice and the box-surface lattice (sampling.h, docs/scenes.md "Sampling"). Engine
+// and reference both start from these positions, so the order of the points is fixed and
+// documented: block by block, within a block x varies fastest, then y, then z.
 #include "scene/sampling.h"
+
+#include "scene/scene_loader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +12,11 @@
 namespace dfpbf {
 
 namespace {
+
+// Comparisons of coordinates against faces allow this share of a spacing, so that a block meant
+// to end on a lattice plane or a half-way plane does so although floating point lands a little
+// off it (0.28 / 0.04 is 7.000000000000001).
+constexpr double kTolerance = 1e-7;
 
 // E/s read with a small tolerance, so that an extent meant as k spacings counts as k even when
 // the division lands just above k in floating point (ceil would then give k + 1).
@@ -22,12 +29,41 @@ double surface_coordinate(double lo, double hi, int i, int n) {
   return lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n);
 }
 
-}  // namespace
-
-int fluid_lattice_count(double extent, double spacing) {
-  if (!(extent > 0.0) || !(spacing > 0.0)) return 0;
-  return std::max(static_cast<int>(std::ceil(spacings_in(extent, spacing))) - 1, 0);
+bool inside_closure(const Box& b, const glm::dvec3& p, double tol) {
+  for (int a = 0; a < 3; ++a)
+    if (p[a] < b.min[a] - tol || p[a] > b.max[a] + tol) return false;
+  return true;
 }
+
+// Whether the lattice cell of side s around p lies inside the union of the blocks: the cell's 27
+// corner, edge, face and centre points each lie in some block. (Exact for one block and for
+// blocks that meet along faces; a gap between blocks thinner than half a spacing may pass.)
+bool cell_inside_union(const std::vector<FluidBlock>& blocks, const glm::dvec3& p, double s, double tol) {
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const glm::dvec3 q = p + 0.5 * s * glm::dvec3(i, j, k);
+        bool covered = false;
+        for (const FluidBlock& b : blocks)
+          if (inside_closure(b.box, q, tol)) {
+            covered = true;
+            break;
+          }
+        if (!covered) return false;
+      }
+  return true;
+}
+
+std::string thousands(std::size_t n) {
+  std::string digits = std::to_string(n), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+}  // namespace
 
 int surface_interval_count(double extent, double spacing) {
   if (!(extent > 0.0) || !(spacing > 0.0)) return 1;
@@ -43,58 +79,70 @@ std::size_t box_surface_count(const Box& box, double spacing) {
   return (nx + 1) * (ny + 1) * (nz + 1) - (nx - 1) * (ny - 1) * (nz - 1);
 }
 
-std::vector<glm::dvec3> sample_fluid_block(const Box& block, double spacing) {
-  const glm::dvec3 e = block.max - block.min;
-  const int n[3] = {fluid_lattice_count(e.x, spacing), fluid_lattice_count(e.y, spacing),
-                    fluid_lattice_count(e.z, spacing)};
-  std::vector<glm::dvec3> points;
-  if (n[0] <= 0 || n[1] <= 0 || n[2] <= 0) return points;
-  points.reserve(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
-  // The first point sits (n - 1) s / 2 below the block's centre, so the margins left at the
-  // two faces of an axis are equal.
-  glm::dvec3 first;
-  for (int a = 0; a < 3; ++a) {
-    first[a] = 0.5 * (block.min[a] + block.max[a]) - 0.5 * (n[a] - 1) * spacing;
+LatticeAxis fluid_lattice_axis(const Scene& scene, int a) {
+  const double s = scene.lattice_spacing();
+  const double lo = scene.container.min[a], hi = scene.container.max[a];
+  LatticeAxis axis;
+  const double free_spacings = (hi - lo) / s - 2.0;  // room between the two one-spacing margins
+  if (!(s > 0.0) || !(free_spacings > -kTolerance)) return axis;
+  axis.count = static_cast<long>(std::floor(free_spacings + kTolerance)) + 1;
+  bool touches_min = false, touches_max = false;
+  for (const FluidBlock& b : scene.fluid_blocks) {
+    touches_min = touches_min || std::abs(b.box.min[a] - lo) <= kTolerance * s;
+    touches_max = touches_max || std::abs(b.box.max[a] - hi) <= kTolerance * s;
   }
-  for (int k = 0; k < n[2]; ++k) {
-    for (int j = 0; j < n[1]; ++j) {
-      for (int i = 0; i < n[0]; ++i) {
-        points.emplace_back(first.x + i * spacing, first.y + j * spacing, first.z + k * spacing);
-      }
-    }
-  }
-  return points;
+  // A block standing only against the max wall gets its layer one spacing from that wall; in
+  // every other case (min wall, both, neither) the lattice starts one spacing from the min wall,
+  // and the gap at the max wall is between one and two spacings.
+  axis.origin = (touches_max && !touches_min) ? hi - s - static_cast<double>(axis.count - 1) * s : lo + s;
+  return axis;
 }
 
-std::vector<std::string> wall_gap_warnings(const Scene& scene) {
-  std::vector<std::string> out;
+void sample_fluid(const Scene& scene, InitialState& state) {
   const double s = scene.lattice_spacing();
-  const char* axis = "xyz";
-  for (std::size_t b = 0; b < scene.fluid_blocks.size(); ++b) {
-    const Box& block = scene.fluid_blocks[b].box;
+  const double tol = kTolerance * s;
+  const LatticeAxis axes[3] = {fluid_lattice_axis(scene, 0), fluid_lattice_axis(scene, 1),
+                               fluid_lattice_axis(scene, 2)};
+  const std::vector<FluidBlock>& blocks = scene.fluid_blocks;
+  state.blocks.assign(blocks.size(), BlockSample{});
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Box& box = blocks[bi].box;
+    BlockSample& report = state.blocks[bi];
+    const glm::dvec3 e = box.max - box.min;
+    report.block_volume = e.x * e.y * e.z;
+    // The index range of the lattice points whose centre lies in the block (closure).
+    long first[3], last[3];
+    bool empty = false;
     for (int a = 0; a < 3; ++a) {
-      const double extent = block.max[a] - block.min[a];
-      const int n = fluid_lattice_count(extent, s);
-      if (n <= 0) continue;
-      const double first = 0.5 * (block.min[a] + block.max[a]) - 0.5 * (n - 1) * s;
-      const double last = first + (n - 1) * s;
-      const double tol = 1e-9 * std::max(1.0, std::abs(extent));
-      const struct { bool on_wall; double gap; const char* side; } faces[2] = {
-          {std::abs(block.min[a] - scene.container.min[a]) <= tol, first - scene.container.min[a], "min"},
-          {std::abs(block.max[a] - scene.container.max[a]) <= tol, scene.container.max[a] - last, "max"}};
-      for (const auto& f : faces) {
-        if (!f.on_wall || f.gap >= 0.75 * s) continue;
-        char buf[400];
-        std::snprintf(buf, sizeof buf,
-                      "fluid block %zu: its first layer on the container's %s %c wall sits %.2f lattice spacings "
-                      "from it (the block is %.4f spacings 2r = %.6g m across, not a whole number), so it starts "
-                      "compressed and may blow up; make the extent a whole multiple of 2r (or r a little larger)",
-                      b, f.side, axis[a], f.gap / s, extent / s, s);
-        out.emplace_back(buf);
+      const double o = axes[a].origin;
+      first[a] = std::max(0L, static_cast<long>(std::ceil((box.min[a] - o) / s - kTolerance)));
+      last[a] = std::min(axes[a].count - 1, static_cast<long>(std::floor((box.max[a] - o) / s + kTolerance)));
+      empty = empty || first[a] > last[a];
+    }
+    if (empty) continue;
+    for (long k = first[2]; k <= last[2]; ++k) {
+      for (long j = first[1]; j <= last[1]; ++j) {
+        for (long i = first[0]; i <= last[0]; ++i) {
+          const glm::dvec3 p(axes[0].origin + static_cast<double>(i) * s, axes[1].origin + static_cast<double>(j) * s,
+                             axes[2].origin + static_cast<double>(k) * s);
+          // A point whose centre an earlier block holds is that block's, taken there or refused there.
+          bool earlier = false;
+          for (std::size_t o = 0; o < bi && !earlier; ++o) earlier = inside_closure(blocks[o].box, p, tol);
+          if (earlier) continue;
+          // The common case first: the whole cell inside this block.
+          bool take = true;
+          for (int a = 0; a < 3 && take; ++a)
+            take = p[a] - 0.5 * s >= box.min[a] - tol && p[a] + 0.5 * s <= box.max[a] + tol;
+          if (!take) take = cell_inside_union(blocks, p, s, tol);
+          if (!take) continue;
+          state.fluid_positions.push_back(p);
+          state.fluid_velocities.push_back(blocks[bi].velocity);
+          ++report.particles;
+        }
       }
     }
+    report.particle_volume = static_cast<double>(report.particles) * s * s * s;
   }
-  return out;
 }
 
 std::vector<glm::dvec3> sample_box_surface(const Box& box, double spacing) {
@@ -122,15 +170,35 @@ std::vector<glm::dvec3> sample_box_surface(const Box& box, double spacing) {
 
 InitialState sample_scene(const Scene& scene) {
   InitialState state;
-  const double s = scene.lattice_spacing();
-  for (const FluidBlock& block : scene.fluid_blocks) {
-    std::vector<glm::dvec3> points = sample_fluid_block(block.box, s);
-    state.fluid_positions.insert(state.fluid_positions.end(), points.begin(), points.end());
-    state.fluid_velocities.insert(state.fluid_velocities.end(), points.size(), block.velocity);
+  sample_fluid(scene, state);
+  if (state.fluid_positions.empty()) {
+    throw SceneError(scene.source_path + ": key 'fluid_blocks': no block holds a single particle: a lattice cell (2r = " +
+                     std::to_string(scene.lattice_spacing()) +
+                     " m on a side) fits inside no block at one spacing or more from the walls; make a block larger "
+                     "or particle_radius smaller");
   }
-  state.boundary_positions =
-      sample_box_surface(scene.container, scene.boundary_spacing * scene.particle_radius);
+  state.boundary_positions = sample_box_surface(scene.container, scene.boundary_spacing * scene.particle_radius);
   return state;
+}
+
+std::vector<std::string> describe_fluid_sampling(const InitialState& state) {
+  std::vector<std::string> out;
+  for (std::size_t b = 0; b < state.blocks.size(); ++b) {
+    const BlockSample& r = state.blocks[b];
+    char buf[300];
+    if (r.particles == 0) {
+      std::snprintf(buf, sizeof buf,
+                    "fluid block %zu: no particles (earlier blocks hold its box, or no lattice cell fits in it "
+                    "one spacing from the walls)",
+                    b);
+    } else {
+      std::snprintf(buf, sizeof buf, "fluid block %zu: %s particles standing for %.4g m^3 of its %.4g m^3 (%.1f %%)", b,
+                    thousands(r.particles).c_str(), r.particle_volume, r.block_volume,
+                    100.0 * r.particle_volume / r.block_volume);
+    }
+    out.emplace_back(buf);
+  }
+  return out;
 }
 
 }  // namespace dfpbf
