@@ -13,6 +13,7 @@
 #include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
 #include "cuda/physics/container_clamp.cuh"
+#include "cuda/physics/correction_bound.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
 #include "cuda/physics/stop_rule.cuh"
@@ -83,9 +84,9 @@ constexpr uint32_t kNone = 0xffffffffu;
 
 // ---- kernels: each one thread per particle around one per-particle function ----
 
-__global__ void predict_kernel(Vec3* v, const Vec3* x, Vec3* xp, uint32_t n, Vec3 g, float dt) {
+__global__ void predict_kernel(Vec3* v, const Vec3* x, Vec3* xp, uint32_t n, Vec3 g, float dt, ContainerClamp clamp) {
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) predict_position(v[i], x[i], xp[i], g, dt);
+  if (i < n) predict_position(v[i], x[i], xp[i], g, dt, clamp);
 }
 
 template <class T>
@@ -199,12 +200,22 @@ __global__ void carry_multipliers_kernel(float* carried, float* multiplier_sum, 
   multiplier_sum[i] = c;
 }
 
-// Line 11: x* += (1 + omega) dx (eq. 13), with the container's collision response.
+// Line 11: x* += (1 + omega) dx (eq. 13), within the trust region and with the container's
+// collision response. A shortened correction is counted (atomics only then, which is rare), and
+// the lowest grid index among them kept for the run's log.
 __global__ void apply_position_kernel(Vec3* xp, const Vec3* delta, uint32_t n, float scale, ContainerClamp clamp,
+                                      float max_correction, uint32_t* bound_count, uint32_t* bound_first,
                                       const SolveControl* control, int k) {
   if (k > control->last) return;
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) xp[i] = clamp_to_container(xp[i] + scale * delta[i], clamp);
+  if (i >= n) return;
+  bool bounded = false;
+  const Vec3 step = bounded_correction(scale * delta[i], max_correction, bounded);
+  xp[i] = clamp_to_container(xp[i] + step, clamp);
+  if (bounded) {
+    atomicAdd(bound_count, 1u);
+    atomicMin(bound_first, i);
+  }
 }
 
 // target += scale * delta; inside a solve (control set) only while iteration k runs.
@@ -354,6 +365,8 @@ class CudaBackend final : public Backend {
     total_.resize(1);
     control_.resize(1);
     fault_.resize(1);
+    bound_.resize(2);
+    reset_bound_counters();
     std::vector<float> ones(n_, 1.0f);
     upload(density_, ones);
     DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
@@ -377,7 +390,8 @@ class CudaBackend final : public Backend {
 
   void predict(float dt) override {
     if (n_ == 0) return;
-    predict_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), x_.data(), xp_.data(), n_, config_.gravity, dt);
+    predict_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(v_.data(), x_.data(), xp_.data(), n_, config_.gravity, dt,
+                                                             config_.clamp);
     DFPBF_CUDA_LAUNCHED("predict_kernel");
   }
 
@@ -454,7 +468,8 @@ class CudaBackend final : public Backend {
     });
     DFPBF_CUDA_LAUNCHED("correction_kernel");
     apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
-                                                                    config_.clamp, control_.data(), 0);
+                                                                    config_.clamp, config_.max_correction,
+                                                                    bound_.data(), bound_.data() + 1, control_.data(), 0);
     DFPBF_CUDA_LAUNCHED("apply_position_kernel");
   }
 
@@ -487,7 +502,8 @@ class CudaBackend final : public Backend {
       });
       DFPBF_CUDA_LAUNCHED("correction_kernel");
       apply_position_kernel<<<blocks_for(n_), kThreads, 0, stream_>>>(xp_.data(), delta_.data(), n_, 1.0f + omega,
-                                                                      config_.clamp, c, k);
+                                                                      config_.clamp, config_.max_correction,
+                                                                      bound_.data(), bound_.data() + 1, c, k);
       DFPBF_CUDA_LAUNCHED("apply_position_kernel");
     });
   }
@@ -555,11 +571,37 @@ class CudaBackend final : public Backend {
                                                             fault_.data());
     DFPBF_CUDA_LAUNCHED("finish_kernel");
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_scalars_->fault, fault_.data(), sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
+    // The trust region's counters ride along with the step's one read-back, then start again.
+    DFPBF_CUDA_CHECK(cudaMemcpyAsync(host_scalars_->bound, bound_.data(), 2 * sizeof(uint32_t), cudaMemcpyDeviceToHost,
+                                     stream_));
+    reset_bound_counters();
     reduce_to_host();
     DFPBF_CUDA_CHECK(cudaEventSynchronize(reduced_));
     r.velocity_max = host_scalars_->total.max;
     if (host_scalars_->fault != kNone) r.fault = describe_fault(host_scalars_->fault, x_);
+    bound_count_seen_ += host_scalars_->bound[0];
+    if (host_scalars_->bound[0] > 0) bound_first_seen_ = std::min(bound_first_seen_, host_scalars_->bound[1]);
     return r;
+  }
+
+  BoundReport take_bound_report() override {
+    BoundReport b;
+    b.count = bound_count_seen_;
+    if (b.count > 0 && bound_first_seen_ < n_) {
+      const uint32_t k = bound_first_seen_;
+      DFPBF_CUDA_CHECK(cudaMemcpy(&b.id, id_.data() + k, sizeof(uint32_t), cudaMemcpyDeviceToHost));
+      DFPBF_CUDA_CHECK(cudaMemcpy(&b.position, x_.data() + k, sizeof(Vec3), cudaMemcpyDeviceToHost));
+      DFPBF_CUDA_CHECK(cudaMemcpy(&b.density_ratio, density_.data() + k, sizeof(float), cudaMemcpyDeviceToHost));
+      DFPBF_CUDA_CHECK(cudaMemcpy(&b.alpha, alpha_.data() + k, sizeof(float), cudaMemcpyDeviceToHost));
+      uint32_t rows[4];
+      DFPBF_CUDA_CHECK(cudaMemcpy(rows, fluid_offsets_.data() + k, 2 * sizeof(uint32_t), cudaMemcpyDeviceToHost));
+      DFPBF_CUDA_CHECK(cudaMemcpy(rows + 2, boundary_offsets_.data() + k, 2 * sizeof(uint32_t), cudaMemcpyDeviceToHost));
+      b.fluid_neighbours = rows[1] - rows[0];
+      b.boundary_neighbours = rows[3] - rows[2];
+    }
+    bound_count_seen_ = 0;
+    bound_first_seen_ = kNone;
+    return b;
   }
 
   double max_speed() override {
@@ -656,7 +698,7 @@ class CudaBackend final : public Backend {
 
   std::size_t device_bytes() const override {
     std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
-                        control_.bytes();
+                        bound_.bytes() + control_.bytes();
     for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_}) total += b->bytes();
     for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &fluid_offsets_, &boundary_offsets_,
                           &fluid_indices_, &boundary_indices_})
@@ -676,6 +718,7 @@ class CudaBackend final : public Backend {
     SumMaxD total;
     SolveControl control;
     uint32_t fault;
+    uint32_t bound[2];  // the trust region's count and lowest grid index of the step
     uint32_t fluid_total;
     uint32_t boundary_total;
   };
@@ -763,6 +806,12 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_CHECK(cudaEventRecord(reduced_, stream_));
   }
 
+  // bound_[0] counts shortened corrections (0), bound_[1] keeps the lowest index (all ones).
+  void reset_bound_counters() {
+    DFPBF_CUDA_CHECK(cudaMemsetAsync(bound_.data(), 0, sizeof(uint32_t), stream_));
+    DFPBF_CUDA_CHECK(cudaMemsetAsync(bound_.data() + 1, 0xff, sizeof(uint32_t), stream_));
+  }
+
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions) {
     ParticleFault f;
     f.found = true;
@@ -801,6 +850,8 @@ class CudaBackend final : public Backend {
   bool deterministic_ = true;
   int density_hint_ = 1, velocity_hint_ = 1;
   DeviceBuffer<uint32_t> fault_;
+  DeviceBuffer<uint32_t> bound_;  // the trust region's counters (reset_bound_counters)
+  uint32_t bound_count_seen_ = 0, bound_first_seen_ = kNone;
 };
 
 std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const std::vector<Vec3>& fluid_x,

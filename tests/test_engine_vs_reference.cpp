@@ -147,7 +147,7 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
     // Keep both on exactly the same positions for the next phase.
     ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
   }
-  if (uses_equality_constraint(pc.method)) return;  // PBF has no velocity phases of its own
+  if (recomputes_alpha(pc.method)) return;  // the PBF family has no velocity phases of its own
 
   eng->update_velocities(dt);
   ref.update_velocities();
@@ -179,7 +179,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(PhaseCase{Method::rdfpbf, KernelKind::cubic, 0.0, "rdfpbf_cubic"},
                       PhaseCase{Method::dfpbf, KernelKind::poly6_spiky, 0.0, "dfpbf_poly6_spiky"},
                       PhaseCase{Method::pbf, KernelKind::poly6_spiky, 0.1, "pbf_poly6_spiky_scorr"},
-                      PhaseCase{Method::rpbf, KernelKind::cubic, 0.0, "rpbf_cubic"}),
+                      PhaseCase{Method::rpbf, KernelKind::cubic, 0.0, "rpbf_cubic"},
+                      PhaseCase{Method::pbf_equality, KernelKind::cubic, 0.1, "pbf_equality_cubic_scorr"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {

@@ -119,6 +119,8 @@ TEST_F(OutputMetrics, HeaderHasAllColumnsInOrder) {
   for (int i = 0; i < kPhaseCount; ++i) want.push_back(std::string("ms_") + phase_name(static_cast<Phase>(i)));
   EXPECT_EQ(want.back(), "ms_finish");
   want.push_back("wind");
+  want.push_back("substeps");
+  want.push_back("bounded_corrections");
   EXPECT_EQ(MetricsWriter::columns(), want);
 
   {

@@ -194,20 +194,14 @@ struct MethodKernel {
 };
 
 std::string method_kernel_name(const ::testing::TestParamInfo<MethodKernel>& info) {
-  const char* m = "";
-  switch (info.param.method) {
-    case Method::pbf: m = "pbf"; break;
-    case Method::rpbf: m = "rpbf"; break;
-    case Method::dfpbf: m = "dfpbf"; break;
-    case Method::rdfpbf: m = "rdfpbf"; break;
-  }
-  return std::string(m) + "_" + kind_name(info.param.kernel);
+  return std::string(to_string(info.param.method)) + "_" + kind_name(info.param.kernel);
 }
 
 const MethodKernel kAllCombinations[] = {
     {Method::pbf, KernelKind::cubic},    {Method::rpbf, KernelKind::cubic},
     {Method::dfpbf, KernelKind::cubic},  {Method::rdfpbf, KernelKind::cubic},
-    {Method::pbf, KernelKind::poly6_spiky}, {Method::rdfpbf, KernelKind::poly6_spiky}};
+    {Method::pbf, KernelKind::poly6_spiky}, {Method::rdfpbf, KernelKind::poly6_spiky},
+    {Method::pbf_equality, KernelKind::cubic}};
 
 class ReferenceDensity : public ::testing::TestWithParam<MethodKernel> {};
 
@@ -290,9 +284,18 @@ TEST(ReferenceDensityScorr, RepelsOutward) {
   EXPECT_LT(extra.x, 0.0);
   EXPECT_LT(extra.y, 0.0);
   EXPECT_LT(extra.z, 0.0);
-  // Without s_corr the equality constraint pulls the under-dense corner inward.
-  EXPECT_GT(moved[0].x, 0.0);
-  // s_corr only for the equality methods: DFPBF ignores scorr_k.
+  // Without s_corr PBF's constraint, clamped at zero, leaves the under-dense corner alone ...
+  EXPECT_EQ(moved[0].x, 0.0);
+  // ... and Macklin & Mueller's equality form pulls it inward.
+  {
+    Scene eq = make_scene(Method::pbf_equality, KernelKind::cubic);
+    ReferenceSolver ref(eq, st);
+    ref.find_neighbours();
+    ref.compute_alpha();
+    ref.density_iteration();
+    EXPECT_GT(ref.predicted_positions()[0].x - st.fluid_positions[0].x, 0.0);
+  }
+  // s_corr only for the PBF family: DFPBF ignores scorr_k.
   Scene df = make_scene(Method::dfpbf, KernelKind::cubic);
   df.solver.scorr_k = 0.1;
   ReferenceSolver ref(df, st);
@@ -679,31 +682,32 @@ TEST(ReferenceStep, DamBreakStepsReportConsistently) {
 // with the default epsilon = 1e-6 a surface particle whose only neighbours sit near the edge
 // of the support (tiny grad W) gets alpha ~ -1/epsilon and is thrown metres away within two
 // steps. That is the method as specified, not the bookkeeping under test here.
-TEST(ReferenceStep, PbfReportsNoDivergence) {
+// PBF and RPBF as the field runs them (C clamped at zero, alpha every iteration, the default
+// epsilon of 1e-6 D0) on a block resting on the floor under gravity: no velocity solver, and every
+// step meets eta within a few dozen iterations with the largest density under 1.03 rho0.
+TEST(ReferenceStep, PbfReportsNoDivergenceAndMeetsEta) {
   for (Method m : {Method::pbf, Method::rpbf}) {
-    Scene scene = make_scene(m, KernelKind::cubic);
-    scene.gravity = glm::dvec3(0.0);
-    scene.solver.epsilon = 100.0;
-    scene.solver.max_density_iterations = 4;
-    ReferenceSolver ref(scene, fluid_only(lattice(6, 6, 6, scene.lattice_spacing())));
-    for (int k = 1; k <= 3; ++k) {
+    Scene scene = small_tank(m);
+    scene.solver.epsilon = dfpbf::default_epsilon(m);
+    scene.solver.max_density_iterations = 100;
+    ReferenceSolver ref(scene, small_tank_state(scene));
+    for (int k = 1; k <= 20; ++k) {
       const auto rep = ref.step();
       EXPECT_EQ(rep.velocity_iterations, 0);
       EXPECT_TRUE(std::isnan(rep.divergence_error));
-      EXPECT_GE(rep.density_iterations, 1);
-      EXPECT_LE(rep.density_iterations, 4);
-      if (rep.density_iterations < 4) {
-        EXPECT_LE(rep.density_error, scene.solver.density_error);
-      }
-      EXPECT_TRUE(std::isfinite(rep.density_max));
+      EXPECT_LE(rep.density_iterations, 40) << to_string(m) << " step " << k;
+      EXPECT_LE(rep.density_error, scene.solver.density_error) << to_string(m) << " step " << k;
+      EXPECT_LE(rep.density_max, 1.03) << to_string(m) << " step " << k;
     }
   }
 }
 
-// The fluid at the bottom of the tank rests on the boundary: the wall keeps it from falling
-// through, and its centre of mass falls far less than free fall would in the same time.
+// The fluid at the bottom of the tank rests on the boundary: with the container clamp off, the
+// wall particles alone keep it from falling through (no particle below the floor or past a wall in
+// any step), and its centre of mass falls far less than free fall would in the same time.
 TEST(ReferenceStep, BoundaryHoldsTheFluid) {
-  const Scene scene = small_tank(Method::rdfpbf);
+  Scene scene = small_tank(Method::rdfpbf);
+  scene.clamp_to_container = false;
   const InitialState st = small_tank_state(scene);
   ReferenceSolver ref(scene, st);
   auto mean_z = [](const std::vector<glm::dvec3>& p) {
@@ -713,12 +717,16 @@ TEST(ReferenceStep, BoundaryHoldsTheFluid) {
   };
   const double z0 = mean_z(st.fluid_positions);
   const int steps = 40;
-  for (int k = 0; k < steps; ++k) ref.step();
-  double zmin = 1e9;
-  for (const auto& p : ref.positions()) zmin = std::min(zmin, p.z);
+  for (int k = 0; k < steps; ++k) {
+    ref.step();
+    for (const auto& p : ref.positions())
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_GT(p[a], scene.container.min[a]) << "step " << k + 1;
+        ASSERT_LT(p[a], scene.container.max[a]) << "step " << k + 1;
+      }
+  }
   const double t = steps * scene.time.dt;
   const double free_fall = 0.5 * 9.81 * t * t;  // 0.196 m in 0.2 s, four times the bottom gap
-  EXPECT_GT(zmin, scene.container.min.z);
   EXPECT_LT(z0 - mean_z(ref.positions()), 0.5 * free_fall);
 }
 

@@ -121,27 +121,35 @@ double expect_column_stays_at_rest(double warm_start) {
 
 class DamBreak : public ::testing::TestWithParam<double> {};  // the warm start
 
+// The boundary particles hold the fluid, not the container clamp: with the clamp off (it would
+// put every particle back inside by construction) no particle crosses a wall's plane in any step,
+// and every density solve meets eta (none stops at its cap). The single layer holds when no
+// particle moves more than 0.4 spacings a (sub-)step, SPH's CFL number; at the default 1 a splash
+// crosses the lid of this scene at step 103 and the x wall at step 67 (warm start): there the
+// clamp does the work (docs/physics.md, "A step that cannot explode").
 TEST_P(DamBreak, StaysInsideTheClosedBoxAndMeetsEta) {
   Scene s = small_dam_break(Method::rdfpbf);
   s.solver.warm_start = GetParam();
+  s.clamp_to_container = false;
+  s.time.max_courant = 0.4;
   Simulation sim = test::make_simulation(s);
   double vmax = 0.0;
-  for (int step = 0; step < 300; ++step) {
+  long outside = 0;
+  for (int step = 0; step < 200; ++step) {
     const StepReport r = sim.step();
     vmax = std::max(vmax, r.velocity_max);
-    if (r.density_iterations < s.solver.max_density_iterations) {
-      EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
-    }
-    if (r.velocity_iterations < s.solver.max_velocity_iterations) {
+    ASSERT_LT(r.density_iterations, s.solver.max_density_iterations * r.substeps) << "step " << r.step;
+    EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
+    if (r.velocity_iterations < s.solver.max_velocity_iterations * r.substeps) {
       EXPECT_LE(r.divergence_error, s.solver.divergence_error) << "step " << r.step;
     }
-    if (step % 10 == 9) {
-      for (const Vec3& p : positions_by_id(sim.backend())) {
-        ASSERT_TRUE(p.x >= 0.0f && p.y >= 0.0f && p.z >= 0.0f && p.x <= 1.2f && p.y <= 0.3f && p.z <= 0.8f)
-            << "particle outside the box at step " << r.step << ": " << p.x << ", " << p.y << ", " << p.z;
-      }
+    for (const Vec3& p : positions_by_id(sim.backend())) {
+      const bool inside = p.x >= 0.0f && p.y >= 0.0f && p.z >= 0.0f && p.x <= 1.2f && p.y <= 0.3f && p.z <= 0.8f;
+      if (!inside && outside++ == 0)
+        ADD_FAILURE() << "a particle crossed a wall at step " << r.step << ": " << p.x << ", " << p.y << ", " << p.z;
     }
   }
+  EXPECT_EQ(outside, 0) << "particle-steps outside the walls";
   EXPECT_GT(vmax, 1.0) << "the dam should have broken";
 }
 INSTANTIATE_TEST_SUITE_P(EngineSimulation, DamBreak, ::testing::Values(0.0, 0.5),
@@ -182,8 +190,8 @@ TEST(EngineSimulation, SolveLoopHonoursTheStopRule) {
   EXPECT_EQ(fresh()->density_solve(0.1f, StopRule{1.0, 4, 60}).iterations, 4) << "the minimum";
   // Against the same iterations run one by one.
   auto solved = fresh();
-  const SolveResult r = solved->density_solve(0.1f, StopRule{1e-4, 1, 60});
-  ASSERT_LT(r.iterations, 60);
+  const SolveResult r = solved->density_solve(0.1f, StopRule{1e-4, 1, 300});
+  ASSERT_LT(r.iterations, 300);
   EXPECT_LE(r.error, 1e-4);
   auto manual = fresh();
   std::vector<double> errors;
@@ -239,8 +247,12 @@ TEST(EngineSimulation, RunsRepeatBitForBitWhateverTheThreadCount) {
   }
 }
 
+// With the container clamp off (it would stop the particle at the wall, below) and no sub-steps, a
+// particle that leaves the box is reported.
 TEST(EngineSimulation, EscapingParticleIsReportedWithStepAndId) {
-  const Scene s = small_dam_break(Method::rdfpbf);
+  Scene s = small_dam_break(Method::rdfpbf);
+  s.clamp_to_container = false;
+  s.time.max_courant = 0.0;
   InitialState st = sample_scene(s);
   st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);  // 2 m in one step: out of the box
   Simulation sim(s, test::make_cpu_backend(s, st));
@@ -252,6 +264,22 @@ TEST(EngineSimulation, EscapingParticleIsReportedWithStepAndId) {
     EXPECT_NE(m.find("step 1"), std::string::npos) << m;
     EXPECT_NE(m.find("particle 17"), std::string::npos) << m;
     EXPECT_NE(m.find("left the domain"), std::string::npos) << m;
+  }
+}
+
+// With the clamp on (the default) the same particle is kept one radius inside the wall already at
+// its prediction (docs/physics.md step 1), and the run goes on.
+TEST(EngineSimulation, ContainerClampStopsAFastParticleAtTheWall) {
+  const Scene s = small_dam_break(Method::rdfpbf);
+  InitialState st = sample_scene(s);
+  st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);
+  Simulation sim(s, test::make_cpu_backend(s, st));
+  const StepReport first = sim.step();
+  EXPECT_GT(first.substeps, 1);  // 2 m in one step: split (as far as time.max_substeps allows)
+  for (int k = 0; k < 2; ++k) sim.step();
+  for (const Vec3& p : positions_by_id(sim.backend())) {
+    EXPECT_LE(p.x, s.container.max.x - s.particle_radius + 1e-6);
+    EXPECT_GE(p.x, s.container.min.x + s.particle_radius - 1e-6);
   }
 }
 

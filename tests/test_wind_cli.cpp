@@ -4,6 +4,8 @@
 #include "process_test_support.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -36,14 +38,27 @@ std::string windy_scene(const std::string& seed = "3") {
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-// The last column of metrics.csv, row by row.
+// The "wind" column of metrics.csv, row by row.
 std::vector<std::string> wind_column(const std::string& csv) {
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    std::string c;
+    while (std::getline(in, c, ',')) out.push_back(c);
+    return out;
+  };
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
-  EXPECT_EQ(line.substr(line.rfind(',') + 1), "wind");
+  const std::vector<std::string> header = cells(line);
+  const auto at = std::find(header.begin(), header.end(), "wind");
+  EXPECT_NE(at, header.end()) << line;
+  const std::size_t k = static_cast<std::size_t>(at - header.begin());
   std::vector<std::string> out;
-  while (std::getline(lines, line)) out.push_back(line.substr(line.rfind(',') + 1));
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> row = cells(line);
+    out.push_back(k < row.size() ? row[k] : "");
+  }
   return out;
 }
 

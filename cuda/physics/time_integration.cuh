@@ -4,12 +4,22 @@
 
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
+#include "cuda/physics/container_clamp.cuh"
 
 namespace dfpbf {
 
-DFPBF_HD inline void predict_position(Vec3& v, Vec3 x, Vec3& x_pred, Vec3 gravity, float dt) {
+// v += dt g; x* = x + dt v, kept inside the container (docs/physics.md step 1). Why the clamp
+// here and not only after the density iterations: alpha (eq. 11) is computed once a step at x*,
+// and reused by every density and velocity iteration. A fast particle predicted onto or through
+// a wall sees the wall's boundary gradients cancel there (no fluid neighbours, |sum_b V_b grad
+// W_ib| ~ 0), gets alpha ~ -1/epsilon, is then put back one radius inside by the clamp, where its
+// real gradient is some hundred times larger, and the velocity solver's lambda^v = C^v alpha
+// throws it out at hundreds of m/s (seen with two blocks thrown at each other at 4 m/s:
+// alpha D0 = -95, 59 boundary neighbours, Delta v dt = 78 r in one iteration).
+DFPBF_HD inline void predict_position(Vec3& v, Vec3 x, Vec3& x_pred, Vec3 gravity, float dt,
+                                      const ContainerClamp& clamp) {
   v += dt * gravity;
-  x_pred = x + dt * v;
+  x_pred = clamp_to_container(x + dt * v, clamp);
 }
 
 DFPBF_HD inline Vec3 velocity_from_positions(Vec3 x_old, Vec3 x_new, float inv_dt) {

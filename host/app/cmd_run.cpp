@@ -146,6 +146,7 @@ int run_command(const RunOptions& o) {
   std::printf("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g), dt %s %g s\n",
               initial.fluid_positions.size(), boundary_count, scene.particle_radius,
               to_string(scene.solver.method), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
+  for (const std::string& line : prepared.sampling_notes) std::printf("  %s\n", line.c_str());
   std::printf("  backend: %s\n  %s\n  output: %s\n  %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str(),
               frames_note.c_str());
   std::printf("  %s\n", describe_wind(scene.wind).c_str());
@@ -156,6 +157,8 @@ int run_command(const RunOptions& o) {
   ProgressLine progress(!o.quiet, sim.planned_steps(), scene.time.duration);
   double ms_sum = 0.0;
   long density_it = 0, velocity_it = 0, windy_steps = 0;
+  long split_steps = 0, capped_steps = 0, bounded = 0;
+  bool bound_noted = false;
   try {
     if (vtk_every > 0) write_particles_vtk(sim.backend(), out.vtk_path(0));
 #if defined(DFPBF_HAVE_RENDER)
@@ -178,6 +181,13 @@ int run_command(const RunOptions& o) {
       density_it += r.density_iterations;
       velocity_it += r.velocity_iterations;
       windy_steps += r.wind ? 1 : 0;
+      split_steps += r.substeps > 1 ? 1 : 0;
+      capped_steps += r.density_capped ? 1 : 0;
+      bounded += r.bounded_corrections;
+      if (!bound_noted && sim.first_bound()) {
+        bound_noted = true;
+        progress.note("note: " + describe_first_bound(sim));
+      }
       if (vtk_every > 0 && r.step % vtk_every == 0) write_particles_vtk(sim.backend(), out.vtk_path(r.step));
 #if defined(DFPBF_HAVE_RENDER)
       if (frames) {
@@ -237,6 +247,10 @@ int run_command(const RunOptions& o) {
       {"mean_step_ms", steps > 0 ? ms_sum / steps : 0.0},
       {"mean_density_iterations", steps > 0 ? static_cast<double>(density_it) / steps : 0.0},
       {"mean_velocity_iterations", steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0},
+      // docs/physics.md, "A step that cannot explode": how often each safeguard acted.
+      {"steps_split_into_substeps", split_steps},
+      {"steps_with_capped_density_solve", capped_steps},
+      {"bounded_corrections", bounded},
       {"frames", frame_count},
       {"frame_timings", frame_count > 0 ? nlohmann::json("frames.csv") : nlohmann::json(nullptr)},
       {"median_frame_sim_ms", fm.sim_ms},
@@ -260,6 +274,10 @@ int run_command(const RunOptions& o) {
               steps, sim.time(), steps > 0 ? ms_sum / steps : 0.0,
               steps > 0 ? static_cast<double>(density_it) / steps : 0.0,
               steps > 0 ? static_cast<double>(velocity_it) / steps : 0.0);
+  if (split_steps > 0 || capped_steps > 0 || bounded > 0)
+    std::printf("  safeguards: %ld steps split into sub-steps, %ld with a density solve at its cap above eta, "
+                "%ld corrections shortened by the trust region\n",
+                split_steps, capped_steps, bounded);
   std::printf("  %s, %s\n", out.path("metrics.csv").c_str(), out.path("run.json").c_str());
   if (frame_count > 0) {
     std::printf("  %ld frames in %s, timings in %s; medians a frame: %.1f ms simulation, %.2f ms particles to GL, "

@@ -32,6 +32,12 @@ void ProgressLine::update(const StepReport& r) {
   std::fflush(stderr);
 }
 
+void ProgressLine::note(const std::string& text) {
+  // On a terminal the progress line is rewritten in place: end it first.
+  std::fprintf(stderr, "%s%s\n", enabled_ && tty_ && steps_ > 0 ? "\n" : "", text.c_str());
+  std::fflush(stderr);
+}
+
 void ProgressLine::finish() {
   if (enabled_ && tty_) std::fprintf(stderr, "\n");
 }

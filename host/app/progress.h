@@ -5,6 +5,7 @@
 #include "engine/step_report.h"
 
 #include <chrono>
+#include <string>
 
 namespace dfpbf::app {
 
@@ -13,6 +14,8 @@ class ProgressLine {
   // planned_steps < 0: CFL steps, progress by simulated time against duration.
   ProgressLine(bool enabled, long planned_steps, double duration);
   void update(const StepReport& r);
+  // A line of its own on stderr between progress lines (shown even with the line off).
+  void note(const std::string& text);
   void finish();
 
  private:

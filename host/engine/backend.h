@@ -26,11 +26,14 @@ struct EngineConfig {
   Vec3 gravity;
   Vec3 container_min, container_max;
   float domain_margin;      // fluid outside the container grown by this has escaped
-  ContainerClamp clamp;     // collision response with the container walls
+  ContainerClamp clamp;     // collision response with the container walls (prediction included)
   float epsilon;            // alpha denominator
-  bool inequality;          // DFPBF's inequality constraint (else PBF's equality)
-  bool recompute_alpha;     // PBF recomputes the gradient denominator every iteration
+  bool inequality;          // the constraint clamped at zero (else pbf_equality's equality)
+  bool recompute_alpha;     // the PBF family recomputes the gradient denominator every iteration
+  // s_corr (PBF family only, else k = 0): k is Macklin's k times |alpha| of a particle inside the
+  // resting lattice, 1 / (D0 + epsilon), so that s_corr is in the units of lambda.
   float scorr_k, scorr_n, scorr_dq;
+  float max_correction;     // the density solver's trust region, m (correction_bound.cuh); 0: none
   float warm_start;         // theta: share of the last step's density multipliers carried over
 };
 
@@ -58,6 +61,20 @@ struct ParticleFault {
 struct FinishResult {
   double velocity_max;
   ParticleFault fault;
+};
+
+// What the density solver's trust region (correction_bound.cuh) did in one step: how many
+// particle corrections it shortened, summed over the iterations, and the particle with the lowest
+// grid index among them, as it stood at the end of the step (its density and alpha are those of
+// the last density iteration), for the run's log.
+struct BoundReport {
+  uint32_t count = 0;
+  uint32_t id = 0;  // the particle's index in the initial state
+  Vec3 position{0, 0, 0};
+  float density_ratio = 0.0f;
+  float alpha = 0.0f;
+  uint32_t fluid_neighbours = 0;
+  uint32_t boundary_neighbours = 0;
 };
 
 class Backend {
@@ -113,6 +130,8 @@ class Backend {
   }
   // Step 9 and the checks.
   virtual FinishResult finish_step() = 0;
+  // The trust region's work since the last call (call after finish_step()).
+  virtual BoundReport take_bound_report() = 0;
   virtual double max_speed() = 0;
 
   // Phase timing (host clocks on the CPU, events on a GPU).

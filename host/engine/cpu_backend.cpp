@@ -3,6 +3,7 @@
 #include "cuda/physics/artificial_viscosity.cuh"
 #include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
+#include "cuda/physics/correction_bound.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
 #include "cuda/physics/time_integration.cuh"
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace dfpbf {
@@ -91,10 +93,11 @@ Neighbourhood CpuBackend::neighbourhood() const {
 void CpuBackend::predict(float dt) {
   const long n = static_cast<long>(x_.size());
   const Vec3 g = config_.gravity;
+  const ContainerClamp clamp = config_.clamp;
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    predict_position(v_[k], x_[k], xp_[k], g, dt);
+    predict_position(v_[k], x_[k], xp_[k], g, dt, clamp);
   }
 }
 
@@ -159,7 +162,7 @@ void CpuBackend::start_density_solve(float omega) {
 }
 
 // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13),
-// x* += (1 + omega) dx, with the container's collision response.
+// x* += (1 + omega) dx, within the trust region and with the container's collision response.
 void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr, float omega) {
   const Neighbourhood nb = neighbourhood();
   const long n = static_cast<long>(xp_.size());
@@ -167,11 +170,22 @@ void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr,
   for (long i = 0; i < n; ++i) delta_[static_cast<std::size_t>(i)] = constraint_correction(static_cast<uint32_t>(i), nb, lambda, scorr);
   const float scale = 1.0f + omega;
   const ContainerClamp clamp = config_.clamp;
-#pragma omp parallel for schedule(static)
+  const float bound = config_.max_correction;
+  long count = 0;
+  long first = n;
+#pragma omp parallel for schedule(static) reduction(+ : count) reduction(min : first)
   for (long i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    xp_[k] = clamp_to_container(xp_[k] + scale * delta_[k], clamp);
+    bool bounded = false;
+    const Vec3 step = bounded_correction(scale * delta_[k], bound, bounded);
+    xp_[k] = clamp_to_container(xp_[k] + step, clamp);
+    if (bounded) {
+      ++count;
+      first = std::min(first, i);
+    }
   }
+  bound_count_ += static_cast<uint32_t>(count);
+  if (count > 0 && first < bound_first_) bound_first_ = first;
 }
 
 DensityIterationResult CpuBackend::density_iteration(float omega) {
@@ -291,6 +305,23 @@ FinishResult CpuBackend::finish_step() {
     }
   }
   // xp_ keeps its storage for the next predict; its values are overwritten there.
+  return r;
+}
+
+BoundReport CpuBackend::take_bound_report() {
+  BoundReport r;
+  r.count = bound_count_;
+  if (r.count > 0 && bound_first_ < static_cast<long>(x_.size())) {
+    const std::size_t k = static_cast<std::size_t>(bound_first_);
+    r.id = id_[k];
+    r.position = x_[k];
+    r.density_ratio = density_[k];
+    r.alpha = alpha_[k];
+    r.fluid_neighbours = fluid_offsets_[k + 1] - fluid_offsets_[k];
+    r.boundary_neighbours = boundary_offsets_[k + 1] - boundary_offsets_[k];
+  }
+  bound_count_ = 0;
+  bound_first_ = std::numeric_limits<long>::max();
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include "engine/counting_sort_grid_cpu.h"
 
 #include <chrono>
+#include <limits>
 
 namespace dfpbf {
 
@@ -31,6 +32,7 @@ class CpuBackend final : public Backend {
   void apply_wind(const WindStep& wind) override;
   double velocity_iteration(float dt, float omega) override;
   FinishResult finish_step() override;
+  BoundReport take_bound_report() override;
   double max_speed() override;
 
   void phase_begin(Phase p) override;
@@ -91,6 +93,11 @@ class CpuBackend final : public Backend {
   // Neighbour sets of the step (compressed rows).
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
   std::vector<uint32_t> fluid_count_, boundary_count_;
+
+  // The trust region's shortened corrections since the last report, and the lowest grid index
+  // among them (grid order changes only between steps, so it names one particle).
+  uint32_t bound_count_ = 0;
+  long bound_first_ = std::numeric_limits<long>::max();
 
   std::array<double, kPhaseCount> phase_ms_{};
   std::array<std::chrono::steady_clock::time_point, kPhaseCount> phase_start_{};

@@ -33,15 +33,43 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.domain_margin = c.kernel.h;
   const Vec3 inset{c.particle_radius, c.particle_radius, c.particle_radius};
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
-  c.epsilon = static_cast<float>(scene.solver.epsilon) *
-              lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
+  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
+  c.epsilon = static_cast<float>(scene.solver.epsilon) * d0;
   c.inequality = !uses_equality_constraint(scene.solver.method);
-  c.recompute_alpha = uses_equality_constraint(scene.solver.method);
-  c.scorr_k = static_cast<float>(scene.solver.scorr_k);
+  c.recompute_alpha = recomputes_alpha(scene.solver.method);
+  // s_corr in the units of lambda (docs/physics.md step 4.5), for the PBF family only.
+  c.scorr_k = recomputes_alpha(scene.solver.method) ? static_cast<float>(scene.solver.scorr_k) / (d0 + c.epsilon) : 0.0f;
   c.scorr_n = static_cast<float>(scene.solver.scorr_n);
   c.scorr_dq = static_cast<float>(scene.solver.scorr_dq);
   c.warm_start = static_cast<float>(scene.solver.warm_start);
+  c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   return c;
+}
+
+std::string describe_first_bound(const Simulation& sim) {
+  const BoundReport* b = sim.first_bound();
+  if (!b) return "";
+  const Scene& scene = sim.scene();
+  const EngineConfig c = make_engine_config(scene);
+  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
+  const double p[3] = {b->position.x, b->position.y, b->position.z};
+  double wall = 1e300;
+  int axis = 0;
+  bool at_max = false;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = p[a] - scene.container.min[a], hi = scene.container.max[a] - p[a];
+    if (lo < wall) wall = lo, axis = a, at_max = false;
+    if (hi < wall) wall = hi, axis = a, at_max = true;
+  }
+  char buf[600];
+  std::snprintf(buf, sizeof buf,
+                "step %ld: the density solver's trust region (solver.max_correction = %g r) shortened %u "
+                "corrections; the first, fluid particle %u at (%.4g, %.4g, %.4g) m: rho/rho0 = %.4f, alpha D0 = %.3f "
+                "(-1 inside the resting lattice), %u fluid + %u boundary neighbours, %.2f r from the %s %c wall",
+                sim.first_bound_step(), scene.solver.max_correction, b->count, b->id, p[0], p[1], p[2],
+                b->density_ratio, b->alpha * d0, b->fluid_neighbours, b->boundary_neighbours,
+                wall / scene.particle_radius, at_max ? "max" : "min", "xyz"[axis]);
+  return buf;
 }
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<Backend> backend)
@@ -68,6 +96,16 @@ double Simulation::choose_dt() {
   return std::clamp(cfl, t.dt_min, t.dt);
 }
 
+// docs/physics.md step 0: enough equal sub-steps that the fastest particle moves at most
+// max_courant lattice spacings in one.
+int Simulation::choose_substeps(double dt) const {
+  const TimeSettings& t = scene_.time;
+  if (!(t.max_courant > 0.0)) return 1;
+  const double moves = velocity_max_ * dt / (t.max_courant * scene_.lattice_spacing());
+  const double n = std::isfinite(moves) ? std::ceil(moves) : static_cast<double>(t.max_substeps);
+  return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(t.max_substeps)));
+}
+
 void Simulation::fail(const ParticleFault& f, const char* where) const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
@@ -80,13 +118,27 @@ void Simulation::fail(const ParticleFault& f, const char* where) const {
 
 StepReport Simulation::step() {
   const auto wall_start = std::chrono::steady_clock::now();
-  const SolverSettings& s = scene_.solver;
-  const float omega = static_cast<float>(s.omega);
-  Backend& b = *backend_;
   StepReport r;
   r.step = step_ + 1;
   r.dt = choose_dt();
-  const float dt = static_cast<float>(r.dt);
+  r.substeps = choose_substeps(r.dt);
+  r.density_max = 0.0;
+  // The wind's pulse window and noise draw are the whole step's (Algorithm A3 counts steps).
+  const std::optional<WindStep> wind = wind_.at(step_, time_, r.dt);
+  r.wind = wind.has_value();
+  const double dt_sub = r.dt / r.substeps;
+  for (int k = 0; k < r.substeps; ++k) substep(dt_sub, wind, r);
+  ++step_;
+  r.ms = backend_->take_phase_times();
+  r.ms_total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+  return r;
+}
+
+void Simulation::substep(double dt_double, const std::optional<WindStep>& wind, StepReport& r) {
+  const SolverSettings& s = scene_.solver;
+  const float omega = static_cast<float>(s.omega);
+  Backend& b = *backend_;
+  const float dt = static_cast<float>(dt_double);
 
   // Algorithm A4 lines 1-3.
   b.phase_begin(Phase::predict);
@@ -110,9 +162,10 @@ StepReport Simulation::step() {
   const SolveResult d =
       b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations});
   b.phase_end(Phase::density);
-  r.density_iterations = d.iterations;
+  r.density_iterations += d.iterations;
   r.density_error = d.error;
-  r.density_max = d.max_density;
+  r.density_max = std::max(r.density_max, d.max_density);
+  r.density_capped = r.density_capped || (d.iterations >= s.max_density_iterations && d.error > s.density_error);
 
   // Line 8.
   b.phase_begin(Phase::velocity);
@@ -125,19 +178,24 @@ StepReport Simulation::step() {
   b.phase_end(Phase::viscosity);
 
   // Line 10: the wind (Algorithm A3), inside its pulse windows only; a scene without wind never
-  // calls the backend here, so its run is the same as before the wind existed.
+  // calls the backend here, so its run is the same as before the wind existed. Delta v is A3's
+  // change per step of time.dt, scaled to this (sub-)step, so that the wind does the same per
+  // simulated second however the step is split (docs/physics.md step 7).
   b.phase_begin(Phase::wind);
-  const std::optional<WindStep> wind = wind_.at(step_, time_, r.dt);
-  if (wind) b.apply_wind(*wind);
+  if (wind) {
+    WindStep w = *wind;
+    const double scale = dt_double / scene_.time.dt;
+    if (scale != 1.0) w.air_to_water = static_cast<float>(static_cast<double>(w.air_to_water) * scale);
+    b.apply_wind(w);
+  }
   b.phase_end(Phase::wind);
-  r.wind = wind.has_value();
 
   // Line 11: the divergence-free solver, Algorithm A2.
   b.phase_begin(Phase::divergence);
   if (uses_divergence_solver(s.method) && s.max_velocity_iterations > 0) {
     const SolveResult v =
         b.velocity_solve(dt, omega, StopRule{s.divergence_error, s.min_velocity_iterations, s.max_velocity_iterations});
-    r.velocity_iterations = v.iterations;
+    r.velocity_iterations += v.iterations;
     r.divergence_error = v.error;
   }
   b.phase_end(Phase::divergence);
@@ -146,15 +204,17 @@ StepReport Simulation::step() {
   const FinishResult f = b.finish_step();
   b.phase_end(Phase::finish);
   if (f.fault.found) fail(f.fault, "left the domain (outside the container grown by one support radius)");
+  const BoundReport bound = b.take_bound_report();
+  r.bounded_corrections += bound.count;
+  if (bound.count > 0 && first_bound_.count == 0) {
+    first_bound_ = bound;
+    first_bound_step_ = step_ + 1;
+  }
 
   velocity_max_ = f.velocity_max;
   r.velocity_max = f.velocity_max;
-  ++step_;
-  time_ += r.dt;
+  time_ += dt_double;
   r.time = time_;
-  r.ms = b.take_phase_times();
-  r.ms_total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
-  return r;
 }
 
 }  // namespace dfpbf

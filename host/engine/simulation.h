@@ -22,6 +22,7 @@ class SimulationError : public std::runtime_error {
 
 EngineConfig make_engine_config(const Scene& scene);
 
+
 class Simulation {
  public:
   Simulation(const Scene& scene, std::unique_ptr<Backend> backend);
@@ -37,9 +38,16 @@ class Simulation {
   long steps_done() const { return step_; }
   const Scene& scene() const { return scene_; }
   Backend& backend() { return *backend_; }
+  // The first step in which the density solver's trust region shortened a correction, with its
+  // particle (correction_bound.cuh; the run logs it once); null while it never acted.
+  const BoundReport* first_bound() const { return first_bound_.count > 0 ? &first_bound_ : nullptr; }
+  long first_bound_step() const { return first_bound_step_; }
 
  private:
   double choose_dt();
+  int choose_substeps(double dt) const;
+  // One (sub-)step of dt, into r, with the step's wind (its Delta v scaled to dt, step 7).
+  void substep(double dt, const std::optional<WindStep>& wind, StepReport& r);
   [[noreturn]] void fail(const ParticleFault& fault, const char* where) const;
 
   Scene scene_;
@@ -48,6 +56,14 @@ class Simulation {
   double time_ = 0.0;
   long step_ = 0;
   double velocity_max_ = 0.0;
+  BoundReport first_bound_;
+  long first_bound_step_ = 0;
 };
+
+// One line for the run's log about the first step in which the trust region acted: the step,
+// how many corrections it shortened, and the first particle's neighbourhood (its density and
+// alpha against a particle inside the resting lattice, its neighbour counts, how far it is from
+// the nearest wall).
+std::string describe_first_bound(const Simulation& sim);
 
 }  // namespace dfpbf

@@ -36,14 +36,19 @@ inline const char* phase_name(Phase p) {
   }
 }
 
+// A step may be made of sub-steps (docs/physics.md, step 0): iterations are summed over them,
+// errors are the last sub-step's, density_max the largest of any.
 struct StepReport {
   long step = 0;                 // 1 for the first step
   double time = 0.0;             // simulated time at the end of the step, s
-  double dt = 0.0;
+  double dt = 0.0;               // the whole step
+  int substeps = 1;              // equal sub-steps of dt / substeps
   int density_iterations = 0;
   int velocity_iterations = 0;
   double density_error = 0.0;    // the stop criterion's value in the last density iteration
-  double density_max = 0.0;      // largest rho_i / rho0 in the last density iteration
+  double density_max = 0.0;      // largest rho_i / rho0 in the last density iteration of a sub-step
+  bool density_capped = false;   // a density solve stopped at its iteration cap above eta
+  long bounded_corrections = 0;  // corrections the trust region shortened (correction_bound.cuh)
   double divergence_error = std::nan("");  // last velocity-solver error; NaN for PBF/RPBF
   double velocity_max = 0.0;     // m/s, after the step
   bool wind = false;             // the wind blew in this step (a pulse window, docs/physics.md)

@@ -40,6 +40,8 @@ std::vector<std::string> MetricsWriter::columns() {
                                 "ms_total"};
   for (int p = 0; p < kPhaseCount; ++p) c.push_back(std::string("ms_") + phase_name(static_cast<Phase>(p)));
   c.push_back("wind");  // 1 where the wind blew in the step, else 0
+  c.push_back("substeps");             // equal sub-steps the step was made of (docs/physics.md step 0)
+  c.push_back("bounded_corrections");  // corrections the trust region shortened (step 4.6)
   return c;
 }
 
@@ -89,6 +91,8 @@ void MetricsWriter::write(const StepReport& r) {
   add(r.ms_total);
   for (double ms : r.ms) add(ms);
   row += r.wind ? ",1" : ",0";
+  row += ',' + std::to_string(r.substeps);
+  row += ',' + std::to_string(r.bounded_corrections);
   row += '\n';
   check_io(std::fputs(row.c_str(), file_) >= 0, "write");
   if (++rows_ % kFlushEvery == 0) check_io(std::fflush(file_) == 0, "flush");

@@ -211,6 +211,9 @@ ReferenceSolver::ReferenceSolver(const Scene& scene, const InitialState& initial
       }
     }
     epsilon_ = scene.solver.epsilon * d0;
+    // s_corr in the units of lambda: Macklin's term times |alpha| of a particle inside the
+    // resting lattice, whose first gradient sum vanishes by symmetry (docs/physics.md 4.5).
+    lattice_alpha_magnitude_ = 1.0 / (d0 + epsilon_);
   }
 
   // Boundary volume scale gamma: the scene's number, or calibrated (docs/physics.md, "Boundary
@@ -338,6 +341,7 @@ void ReferenceSolver::start_density_solve() {
 double ReferenceSolver::density_iteration() {
   const std::size_t n = xp_.size();
   const bool equality = uses_equality_constraint(scene_.solver.method);
+  const bool pbf_family = recomputes_alpha(scene_.solver.method);
 
   // 4.1: rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib (eq. 5); C_i = rho_i/rho0 - 1
   // (eq. 7). rho_ keeps rho/rho0 for the viscosity of step 6.
@@ -352,11 +356,12 @@ double ReferenceSolver::density_iteration() {
     c[i] = rho - 1.0;
   }
 
-  // 4.2: PBF/RPBF recompute the gradient denominator at the current x* (Macklin & Mueller).
-  if (equality) compute_alpha();
+  // 4.2: the PBF family recomputes the gradient denominator at the current x* (Macklin & Mueller).
+  if (pbf_family) compute_alpha();
 
-  // 4.3: lambda_i = C_i alpha_i (eq. 11); the paper's inequality constraint C_i <= 0 (eq. 7)
-  // for DFPBF/rDFPBF corrects only compressed particles, PBF/RPBF correct every C_i.
+  // 4.3: lambda_i = C_i alpha_i (eq. 11); the inequality constraint C_i <= 0 (eq. 7) of every
+  // method but pbf_equality corrects only compressed particles (for PBF: C clamped at zero);
+  // pbf_equality corrects every C_i.
   // 4.4: err_k = (1/N) sum_i max(C_i, 0).
   lambda_.assign(n, 0.0);
   double err_sum = 0.0;
@@ -374,16 +379,16 @@ double ReferenceSolver::density_iteration() {
   }
   const double err = n > 0 ? err_sum / static_cast<double>(n) : 0.0;
 
-  apply_position_correction(lambda_, equality && scene_.solver.scorr_k > 0.0);
+  apply_position_correction(lambda_, pbf_family && scene_.solver.scorr_k > 0.0);
   return err;
 }
 
 void ReferenceSolver::apply_position_correction(const std::vector<double>& lambda, bool use_scorr) {
   const std::size_t n = xp_.size();
   // 4.5: dx_i = sum_j V (lambda_i + lambda_j + s_ij) grad W_ij + sum_b V_b lambda_i grad W_ib
-  // (eq. 12), with Macklin's s_corr = -k (W_ij / W(dq h))^n for PBF/RPBF when k > 0. All from
-  // the same positions (Jacobi) ...
-  const double scorr_k = scene_.solver.scorr_k;
+  // (eq. 12), with Macklin's s_corr = -k (W_ij / W(dq h))^n / (D0 + eps) for the PBF family when
+  // k > 0 (in the units of lambda). All from the same positions (Jacobi) ...
+  const double scorr_k = scene_.solver.scorr_k * lattice_alpha_magnitude_;
   const double w_dq = kernel(glm::dvec3(scene_.solver.scorr_dq * h_, 0.0, 0.0));
   if (use_scorr && !(w_dq > 0.0)) {
     throw std::runtime_error("reference solver: solver.scorr_dq puts W(dq h) at zero; s_corr "
@@ -401,9 +406,19 @@ void ReferenceSolver::apply_position_correction(const std::vector<double>& lambd
     for (int b : nb_[i]) d += vb_[b] * lambda[i] * kernel_gradient(xp_[i] - xb_[b]);
     dx[i] = d;
   }
-  // 4.6: ... then all applied with the relaxation of eq. (13): x*_i += (1 + omega) dx_i.
+  // 4.6: ... then all applied with the relaxation of eq. (13): x*_i += (1 + omega) dx_i, each
+  // shortened to at most max_correction particle radii (the trust region, docs/physics.md).
   const double relax = 1.0 + scene_.solver.omega;
-  for (std::size_t i = 0; i < n; ++i) xp_[i] += relax * dx[i];
+  const double bound = scene_.solver.max_correction * scene_.particle_radius;
+  for (std::size_t i = 0; i < n; ++i) {
+    glm::dvec3 step = relax * dx[i];
+    const double len = glm::length(step);
+    if (bound > 0.0 && len > bound) {
+      step *= bound / len;
+      ++bounded_corrections_;
+    }
+    xp_[i] += step;
+  }
   // Collision response with the container (docs/physics.md step 4.6): each coordinate kept
   // within [min + r, max - r].
   if (scene_.clamp_to_container) {
@@ -452,12 +467,12 @@ void ReferenceSolver::apply_viscosity() {
 
 // Step 7, the wind (Algorithm A3 lines 4-8): v_i += Delta v_wind at x*_i (reference_wind.h),
 // with rho_i from the last density iteration.
-void ReferenceSolver::apply_wind(uint32_t seed) {
+void ReferenceSolver::apply_wind(uint32_t seed, double scale) {
   for (std::size_t i = 0; i < xp_.size(); ++i) {
     if (!(rho_[i] > 0.0)) {
       throw std::logic_error("reference solver: apply_wind needs the densities of a density iteration");
     }
-    v_[i] += wind_velocity_change(scene_.wind, scene_.rest_density, xp_[i], rho_[i], seed);
+    v_[i] += scale * wind_velocity_change(scene_.wind, scene_.rest_density, xp_[i], rho_[i], seed);
   }
 }
 
@@ -502,33 +517,61 @@ double ReferenceSolver::velocity_iteration() {
   return err;
 }
 
-// One whole step of Algorithm A4, docs/physics.md steps 0-9.
+// One whole step of Algorithm A4, docs/physics.md steps 0-9, in equal sub-steps where step 0
+// asks for them.
 ReferenceStepReport ReferenceSolver::step() {
   const long step_number = step_ + 1;  // 1 for the first step, as the engine counts
-  const std::size_t n = x_.size();
-  const SolverSettings& sv = scene_.solver;
+  const TimeSettings& ts = scene_.time;
   ReferenceStepReport report;
 
   // 0. Time step: fixed, or CFL dt = clamp(c 0.4 2r / max|v|, dt_min, dt); dt when at rest.
-  if (scene_.time.mode == TimeStepMode::cfl) {
-    double vmax = 0.0;
-    for (const auto& v : v_) vmax = std::max(vmax, glm::length(v));
-    if (vmax > 0.0) {
-      const double dt_cfl = scene_.time.cfl_factor * 0.4 * scene_.lattice_spacing() / vmax;
-      // max then min: if dt_min were above dt, the upper bound dt wins.
-      dt_ = std::min(std::max(dt_cfl, scene_.time.dt_min), scene_.time.dt);
-    } else {
-      dt_ = scene_.time.dt;
-    }
-  } else {
-    dt_ = scene_.time.dt;
+  double vmax = 0.0;
+  for (const auto& v : v_) vmax = std::max(vmax, glm::length(v));
+  double dt = ts.dt;
+  if (ts.mode == TimeStepMode::cfl && vmax > 0.0) {
+    const double dt_cfl = ts.cfl_factor * 0.4 * scene_.lattice_spacing() / vmax;
+    // max then min: if dt_min were above dt, the upper bound dt wins.
+    dt = std::min(std::max(dt_cfl, ts.dt_min), ts.dt);
   }
-  report.dt = dt_;
+  report.dt = dt;
+  // Sub-steps: the fastest particle moves at most max_courant spacings in one; at most
+  // max_substeps.
+  int n = 1;
+  if (ts.max_courant > 0.0) {
+    const double moves = vmax * dt / (ts.max_courant * scene_.lattice_spacing());
+    const double want = std::isfinite(moves) ? std::ceil(moves) : static_cast<double>(ts.max_substeps);
+    n = static_cast<int>(std::min(std::max(want, 1.0), static_cast<double>(ts.max_substeps)));
+  }
+  report.substeps = n;
 
-  // 1. Predict (A4 lines 1-3): v_i += dt g; x*_i = x_i + dt v_i.
+  // 7's pulse window and noise draw are the whole step's (Algorithm A3's counters advance once a
+  // step); each sub-step applies the step's Delta v scaled by dt_sub / time.dt.
+  PulseCounter::Blow blow{false, 0};
+  if (scene_.wind.enabled) blow = wind_pulses_.step(time_, dt);
+  report.wind = blow.on;
+
+  dt_ = dt / n;
+  for (int k = 0; k < n; ++k) substep(step_number, blow, report);
+  step_ = step_number;
+  return report;
+}
+
+// Steps 1-9 once, with dt_.
+void ReferenceSolver::substep(long step_number, const PulseCounter::Blow& blow, ReferenceStepReport& report) {
+  const std::size_t n = x_.size();
+  const SolverSettings& sv = scene_.solver;
+
+  // 1. Predict (A4 lines 1-3): v_i += dt g; x*_i = x_i + dt v_i, each coordinate kept within
+  // [min + r, max - r] of the container when the clamp is on (docs/physics.md step 1).
+  const double r = scene_.particle_radius;
   for (std::size_t i = 0; i < n; ++i) {
     v_[i] += dt_ * scene_.gravity;
     xp_[i] = x_[i] + dt_ * v_[i];
+    if (scene_.clamp_to_container) {
+      for (int a = 0; a < 3; ++a) {
+        xp_[i][a] = std::min(std::max(xp_[i][a], scene_.container.min[a] + r), scene_.container.max[a] - r);
+      }
+    }
   }
 
   // 2-3. Neighbour sets at x*, alpha at x*.
@@ -547,22 +590,20 @@ ReferenceStepReport ReferenceSolver::step() {
       ++k;
     } while ((err > sv.density_error || k < sv.min_density_iterations) &&
              k < sv.max_density_iterations);
-    report.density_iterations = k;
+    report.density_iterations += k;
     report.density_error = err;
+    report.density_capped = report.density_capped || (k >= sv.max_density_iterations && err > sv.density_error);
     double rmax = 0.0;  // rho_ still holds the measurement of the last iteration (4.1)
-    for (double r : rho_) rmax = std::max(rmax, r);
-    report.density_max = rmax;
+    for (double rho : rho_) rmax = std::max(rmax, rho);
+    report.density_max = std::max(report.density_max, rmax);
   }
 
   // 5. Velocity from the corrected positions; 6. artificial viscosity.
   update_velocities();
   apply_viscosity();
 
-  // 7. Wind, inside its pulse windows (Algorithm A3's counters advance every step).
-  if (scene_.wind.enabled) {
-    const PulseCounter::Blow blow = wind_pulses_.step(time_, dt_);
-    if (blow.on) apply_wind(blow.seed);
-  }
+  // 7. Wind, inside its pulse windows, scaled to this sub-step.
+  if (blow.on) apply_wind(blow.seed, dt_ / scene_.time.dt);
 
   // 8. Divergence solver, DFPBF/rDFPBF only, same loop rule with eta_v.
   if (uses_divergence_solver(sv.method)) {
@@ -573,17 +614,16 @@ ReferenceStepReport ReferenceSolver::step() {
       ++k;
     } while ((err > sv.divergence_error || k < sv.min_velocity_iterations) &&
              k < sv.max_velocity_iterations);
-    report.velocity_iterations = k;
+    report.velocity_iterations += k;
     report.divergence_error = err;
   } else {
-    report.velocity_iterations = 0;
     report.divergence_error = std::numeric_limits<double>::quiet_NaN();
   }
 
   // 9. x_i = x*_i.
   x_ = xp_;
 
-  // Checks every step: non-finite state, or a fluid particle outside the container grown by h.
+  // Checks every sub-step: non-finite state, or a fluid particle outside the container grown by h.
   const glm::dvec3 lo = scene_.container.min - glm::dvec3(h_);
   const glm::dvec3 hi = scene_.container.max + glm::dvec3(h_);
   for (std::size_t i = 0; i < n; ++i) {
@@ -604,10 +644,9 @@ ReferenceStepReport ReferenceSolver::step() {
   double vmax = 0.0;
   for (const auto& v : v_) vmax = std::max(vmax, glm::length(v));
   report.velocity_max = vmax;
-
+  report.bounded_corrections += bounded_corrections_;
+  bounded_corrections_ = 0;
   time_ += dt_;
-  step_ = step_number;
-  return report;
 }
 
 }  // namespace dfpbf::reference

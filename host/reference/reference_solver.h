@@ -13,14 +13,19 @@
 
 namespace dfpbf::reference {
 
+// Iterations are summed over the step's sub-steps; errors are the last sub-step's.
 struct ReferenceStepReport {
-  double dt = 0.0;
+  double dt = 0.0;                // the whole step
+  int substeps = 1;
   int density_iterations = 0;
   double density_error = 0.0;     // err_k of the last density iteration
-  double density_max = 0.0;       // rho_max / rho0 of the last density iteration
+  double density_max = 0.0;       // rho_max / rho0 of the last density iteration, largest of any sub-step
+  bool density_capped = false;    // a density solve stopped at its cap above eta
   int velocity_iterations = 0;
   double divergence_error = 0.0;  // err^v of the last velocity iteration, NaN for PBF
   double velocity_max = 0.0;
+  long bounded_corrections = 0;   // corrections the trust region shortened
+  bool wind = false;
 };
 
 // Particle i of the reference is fluid particle i of InitialState: ids never change.
@@ -40,7 +45,8 @@ class ReferenceSolver {
   double density_iteration();             // step 4.1-4.6 once; returns err_k
   void update_velocities();               // step 5
   void apply_viscosity();                 // step 6
-  void apply_wind(uint32_t seed);         // step 7 with noise seed s, whatever the pulse
+  // step 7 with noise seed s, whatever the pulse, Delta v times `scale` (dt / time.dt)
+  void apply_wind(uint32_t seed, double scale = 1.0);
   double velocity_iteration();            // step 8.1-8.5 once; returns err^v_k
 
   std::vector<glm::dvec3>& positions() { return x_; }
@@ -72,9 +78,12 @@ class ReferenceSolver {
   // eq. (12) for the given multipliers (s_corr where the scene asks for it), and eq. (13) with
   // the container clamp: x*_i += (1 + omega) dx_i.
   void apply_position_correction(const std::vector<double>& lambda, bool use_scorr);
+  void substep(long step_number, const PulseCounter::Blow& blow, ReferenceStepReport& report);
 
   double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
+  double lattice_alpha_magnitude_ = 0.0;  // 1 / (D0 + eps): the lambda unit of s_corr
   long step_ = 0;
+  long bounded_corrections_ = 0;
   std::vector<glm::dvec3> x_, xp_, v_, xb_;
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
   std::vector<double> carried_, multiplier_sum_;  // the warm start's, by particle

@@ -12,10 +12,12 @@
 
 namespace dfpbf {
 
-// pbf/rpbf: Macklin & Mueller 2013 equality density constraint, gradient denominator
-// recomputed every iteration, no velocity solver. dfpbf/rdfpbf: the paper's inequality
-// constraints, alpha once a step, divergence-free velocity solver.
-enum class Method { pbf, rpbf, dfpbf, rdfpbf };
+// pbf/rpbf: PBF as the field runs it (SPlisHSPlasH's TimeStepPBF): the density constraint
+// clamped at zero, C = max(rho/rho0 - 1, 0), its gradient denominator recomputed every
+// iteration, no velocity solver; rpbf with relaxation (paper Table 2). pbf_equality: Macklin &
+// Mueller 2013's equality constraint, kept as a named option. dfpbf/rdfpbf: the paper's
+// inequality constraints, alpha once a step, divergence-free velocity solver.
+enum class Method { pbf, rpbf, dfpbf, rdfpbf, pbf_equality };
 
 // cubic: the cubic spline for both W and grad W. poly6_spiky: Poly6 for W, Spiky for grad W.
 enum class KernelKind { cubic, poly6_spiky };
@@ -26,9 +28,11 @@ const char* to_string(Method m);
 const char* to_string(KernelKind k);
 const char* to_string(TimeStepMode m);
 bool uses_divergence_solver(Method m);  // dfpbf, rdfpbf
-bool uses_equality_constraint(Method m);  // pbf, rpbf
-double default_omega(Method m);  // 0 for pbf/dfpbf, 0.1 for rpbf/rdfpbf
-double default_epsilon(Method m);  // in units of D0: 0.01 for dfpbf/rdfpbf, 0.5 for pbf/rpbf
+bool uses_equality_constraint(Method m);  // pbf_equality
+bool recomputes_alpha(Method m);  // the PBF family: pbf, rpbf, pbf_equality
+double default_omega(Method m);  // 0.1 for rpbf/rdfpbf, else 0
+// In units of D0: 0.01 for dfpbf/rdfpbf, 1e-6 for pbf/rpbf, 0.5 for pbf_equality.
+double default_epsilon(Method m);
 
 struct Box {
   glm::dvec3 min{0.0};
@@ -61,6 +65,9 @@ struct SolverSettings {
   // Warm start of the density solver (docs/physics.md): the share theta of the last step's
   // summed density multipliers that this step starts from. 0 is the paper's solver.
   double warm_start = 0.0;
+  // The density solver's trust region (docs/physics.md, "A step that cannot explode"): a
+  // particle's correction in one iteration is at most this many particle radii; 0 is no bound.
+  double max_correction = 0.5;
 };
 
 struct TimeSettings {
@@ -70,6 +77,10 @@ struct TimeSettings {
   double dt_min = 1e-4;
   double duration = 1.0;            // seconds of simulated time; steps wins when > 0
   int steps = 0;
+  // Sub-steps (docs/physics.md, step 0): a step is split into equal sub-steps so that
+  // max|v| dt_sub <= max_courant * 2r, at most max_substeps. max_courant 0 switches them off.
+  double max_courant = 1.0;
+  int max_substeps = 16;
 };
 
 struct OutputSettings {
