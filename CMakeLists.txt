@@ -50,6 +50,9 @@ add_library(dfpbf_scene STATIC
   host/scene/scene.cpp
   host/scene/scene_loader.cpp
   host/scene/sampling.cpp
+  host/scene/precision_bounds.cpp
+  host/scene/scene_size.cpp
+  host/scene/time_bounds.cpp
   host/scene/wind_settings.cpp)
 target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
 target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)

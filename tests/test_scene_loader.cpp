@@ -75,10 +75,21 @@ TEST(SceneEnums, NamesAndProperties) {
   EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::rpbf));
   EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::dfpbf));
   EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::rdfpbf));
-  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::pbf));
-  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::rpbf));
+  EXPECT_STREQ(dfpbf::to_string(Method::pbf_equality), "pbf_equality");
+  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::pbf_equality));
+  // PBF as the field runs it clamps its constraint at zero; only pbf_equality keeps Macklin &
+  // Mueller's equality form. The whole PBF family recomputes alpha every iteration.
+  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::pbf));
+  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::rpbf));
+  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::pbf_equality));
   EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::dfpbf));
   EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::rdfpbf));
+  for (Method m : {Method::pbf, Method::rpbf, Method::pbf_equality}) EXPECT_TRUE(dfpbf::recomputes_alpha(m));
+  for (Method m : {Method::dfpbf, Method::rdfpbf}) EXPECT_FALSE(dfpbf::recomputes_alpha(m));
+  EXPECT_EQ(dfpbf::default_epsilon(Method::pbf), 1e-6);
+  EXPECT_EQ(dfpbf::default_epsilon(Method::pbf_equality), 0.5);
+  EXPECT_EQ(dfpbf::default_epsilon(Method::rdfpbf), 0.01);
+  EXPECT_EQ(dfpbf::default_omega(Method::pbf_equality), 0.0);
   EXPECT_EQ(dfpbf::default_omega(Method::pbf), 0.0);
   EXPECT_EQ(dfpbf::default_omega(Method::dfpbf), 0.0);
   EXPECT_EQ(dfpbf::default_omega(Method::rpbf), 0.1);
@@ -354,8 +365,8 @@ TEST(SceneLoader, BadBoxes) {
   j["fluid_blocks"] = json::array();
   expect_json_error(j, {"key 'fluid_blocks'", "expected a non-empty array", "got []"});
   j = base();
-  j["fluid_blocks"].push_back({{"min", {0.4, 0.4, 0.4}}, {"max", {0.9, 0.9, 0.9}}});
-  expect_json_error(j, {"key 'fluid_blocks[1]'", "does not overlap fluid_blocks[0]"});
+  j["fluid_blocks"].push_back({{"min", {0.4, 0.4, 0.4}}, {"max", {0.9, 0.9, 0.9}}});  // overlapping is fine
+  EXPECT_EQ(parse(j).fluid_blocks.size(), 2u);
   j = base();
   j["fluid_blocks"].push_back({{"min", {0.5, 0, 0}}, {"max", {1, 1, 1}}});  // touching is fine
   EXPECT_EQ(parse(j).fluid_blocks.size(), 2u);
@@ -528,12 +539,16 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
       {"dam_break_19k", 19305}, {"dam_break_35k", 34749}, {"dam_break_58k", 57915},
       {"dam_break_73k", 73359}, {"dam_break_67k", 67081}, {"default", 8664},
       {"resting_column", 245},
-      {"wind_block_none", 59616}, {"wind_block_x18_z05", 59616}, {"wind_block_x15_z8", 59616}, {"wind_block_x10", 59616}};
+      {"wind_block_none", 59616}, {"wind_block_x18_z05", 59616}, {"wind_block_x15_z8", 59616}, {"wind_block_x10", 59616},
+      {"tall_dam_break_19k", 19305}, {"tall_dam_break_35k", 34749}, {"tall_dam_break_58k", 57915},
+      {"tall_dam_break_73k", 73359}, {"tall_wind_block_x18_z05", 59616}};
   const std::map<std::string, std::size_t> boundary = {
       {"dam_break_19k", 172802}, {"dam_break_35k", 172802}, {"dam_break_58k", 172802},
       {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24802},
       {"resting_column", 2050},
-      {"wind_block_none", 172496}, {"wind_block_x18_z05", 172496}, {"wind_block_x15_z8", 172496}, {"wind_block_x10", 172496}};
+      {"wind_block_none", 172496}, {"wind_block_x18_z05", 172496}, {"wind_block_x15_z8", 172496}, {"wind_block_x10", 172496},
+      {"tall_dam_break_19k", 172802}, {"tall_dam_break_35k", 172802}, {"tall_dam_break_58k", 172802},
+      {"tall_dam_break_73k", 172802}, {"tall_wind_block_x18_z05", 172496}};
   std::size_t seen = 0;
   for (const auto& entry : std::filesystem::directory_iterator(DFPBF_SOURCE_DIR "/scenes")) {
     if (entry.path().extension() != ".json") continue;
@@ -565,20 +580,35 @@ TEST(SceneFiles, CoarserBoundaryNearThePapersCount) {
   EXPECT_EQ(dfpbf::sample_scene(s).boundary_positions.size(), 105846u);
 }
 
+// The paper writes sizes as x, y, z with y up; our z is up (docs/scenes.md). A paper size
+// a x b x c is our a x c x b.
+glm::dvec3 paper_size(double a, double b, double c) { return glm::dvec3(a, c, b); }
+
+// Section 4.1: a 5L x W x 2L block "at the centre of the bottom" of a 6L x 3L x 4L box, L = 1 m.
 TEST(SceneFiles, DamBreakBlocksSitAtTheCentreOfTheFloor) {
-  for (const char* n : {"dam_break_19k", "dam_break_35k", "dam_break_58k", "dam_break_73k"}) {
-    SCOPED_TRACE(n);
-    const dfpbf::Scene s = dfpbf::load_scene(std::string(DFPBF_SOURCE_DIR "/scenes/") + n + ".json");
+  const struct {
+    const char* name;
+    double w;
+  } cases[] = {{"dam_break_19k", 0.3}, {"dam_break_35k", 0.5}, {"dam_break_58k", 0.8}, {"dam_break_73k", 1.0}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const dfpbf::Scene s = dfpbf::load_scene(std::string(DFPBF_SOURCE_DIR "/scenes/") + c.name + ".json");
     ASSERT_EQ(s.fluid_blocks.size(), 1u);
     const dfpbf::Box& b = s.fluid_blocks[0].box;
     EXPECT_NEAR(b.min.x + b.max.x, s.container.min.x + s.container.max.x, 1e-12);
     EXPECT_NEAR(b.min.y + b.max.y, s.container.min.y + s.container.max.y, 1e-12);
     EXPECT_EQ(b.min.z, s.container.min.z);
-    EXPECT_NEAR(b.max.x - b.min.x, 5.0, 1e-12);
-    EXPECT_NEAR(b.max.z - b.min.z, 2.0, 1e-12);
-    EXPECT_EQ(s.container.max, glm::dvec3(6, 3, 4));
+    const glm::dvec3 size = b.max - b.min, want = paper_size(5, c.w, 2);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(size[a], want[a], 1e-12) << a;
+    EXPECT_EQ(s.container.max - s.container.min, paper_size(6, 3, 4));
     EXPECT_EQ(s.particle_radius, 0.025);
   }
+  // Figure 8: a 1.5L x 1.5L x 2L block in a 5L x 5L x 2L box, in its corner: a 1.5 m column.
+  const dfpbf::Scene f8 = dfpbf::load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_67k.json");
+  EXPECT_EQ(f8.container.max - f8.container.min, paper_size(5, 5, 2));
+  EXPECT_EQ(f8.fluid_blocks[0].box.max - f8.fluid_blocks[0].box.min, paper_size(1.5, 1.5, 2));
+  EXPECT_EQ(f8.fluid_blocks[0].box.min, f8.container.min);
+  EXPECT_EQ(f8.particle_radius, 0.02);
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #include "scene/scene_loader.h"
 
 #include "scene/sampling.h"
+#include "scene/precision_bounds.h"
+#include "scene/scene_size.h"
+#include "scene/time_bounds.h"
 
 #include <nlohmann/json.hpp>
 
@@ -63,6 +66,7 @@ const SchemaNode& schema() {
     std::vector<SchemaNode> solver;
     for (const char* k : kSolverKeys) solver.push_back(leaf(k));
     solver.push_back(leaf("warm_start"));  // optional: 0, the paper's solver, when absent
+    solver.push_back(leaf("max_correction"));  // optional: 0.5 radii when absent
     return object("", {
         text_leaf("name"),
         text_leaf("description"),
@@ -79,7 +83,7 @@ const SchemaNode& schema() {
                         leaf("acts_on"), leaf("surface_density_ratio")}),
         object("solver", std::move(solver)),
         object("time", {leaf("mode"), leaf("dt"), leaf("cfl_factor"), leaf("dt_min"),
-                        leaf("duration"), leaf("steps")}),
+                        leaf("duration"), leaf("steps"), leaf("max_courant"), leaf("max_substeps")}),
         object("output", {leaf("vtk_every")}),
         object("render", {object("camera", {leaf("position"), leaf("look_at"), leaf("up"), leaf("fov")}),
                           leaf("fps"), leaf("speed_min"), leaf("speed_max"), leaf("show_boundary")}),
@@ -629,16 +633,9 @@ bool plain_name(const std::string& s) {
   });
 }
 
-bool overlap(const Box& a, const Box& b) {
-  for (int k = 0; k < 3; ++k) {
-    if (!(a.min[k] < b.max[k] && b.min[k] < a.max[k])) return false;
-  }
-  return true;
-}
-
 void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   const std::string p = "solver";
-  const auto method = rd.choice(s, p, "method", names_of({"pbf", "rpbf", "dfpbf", "rdfpbf"}));
+  const auto method = rd.choice(s, p, "method", names_of({"pbf", "rpbf", "dfpbf", "rdfpbf", "pbf_equality"}));
   if (method) out.method = static_cast<Method>(*method);
 
   // omega and epsilon: a number, or "default" for the method's own value, resolved here, after
@@ -693,6 +690,7 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   if (auto v = rd.number(s, p, "scorr_dq", unit)) out.scorr_dq = *v;
   const Rule share{"a number in [0, 1]", [](double x) { return x >= 0.0 && x <= 1.0; }};
   if (auto v = rd.number(s, p, "warm_start", share, 0.0)) out.warm_start = *v;
+  if (auto v = rd.number(s, p, "max_correction", non_negative(), 0.5)) out.max_correction = *v;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -805,6 +803,11 @@ void read_time(Reader& rd, const json& t, TimeSettings& out) {
   }
   if (auto v = rd.number(t, p, "duration", positive(), 1.0)) out.duration = *v;
   if (auto v = rd.integer(t, p, "steps", 0, 0)) out.steps = *v;
+  if (auto v = rd.number(t, p, "max_courant", non_negative(), 1.0)) out.max_courant = *v;
+  if (auto v = rd.integer(t, p, "max_substeps", 1, 16, "an integer in [1, 1024]")) {
+    if (*v <= 1024) out.max_substeps = *v;
+    else rd.fail("time.max_substeps", "an integer in [1, 1024]", *Reader::member(t, "max_substeps"));
+  }
 }
 
 // The "render" section (scene/render_settings.h): camera, frame rate, colour range, what is drawn.
@@ -931,7 +934,6 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
     if (!blocks->is_array() || blocks->empty()) {
       rd.fail("fluid_blocks", blocks_expect, *blocks);
     } else {
-      std::vector<std::pair<std::size_t, Box>> accepted;  // for the overlap check
       for (std::size_t i = 0; i < blocks->size(); ++i) {
         const json& bj = (*blocks)[i];
         const std::string p = "fluid_blocks[" + std::to_string(i) + "]";
@@ -949,7 +951,8 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
         }
         const Box box{*lo, *hi};
         bool ok = true;
-        // Touching a wall is fine: the lattice is inset from the block's faces (sampling.h).
+        // Touching a wall is fine, and so is overlapping another block: the fluid is one lattice
+        // kept a spacing from the walls, and a point is taken once (sampling.h).
         if (container_ok) {
           const Box& c = scene.container;
           const bool inside = lo->x >= c.min.x && lo->y >= c.min.y && lo->z >= c.min.z &&
@@ -963,24 +966,12 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
         if (radius) {
           const double s = 2.0 * *radius;
           const glm::dvec3 e = *hi - *lo;
-          if (fluid_lattice_count(e.x, s) < 1 || fluid_lattice_count(e.y, s) < 1 ||
-              fluid_lattice_count(e.z, s) < 1) {
+          if (!(e.x > s && e.y > s && e.z > s)) {
             rd.fail_text(p, "expected a block that holds at least one particle, longer than the "
                             "lattice spacing 2r = " + fmt(s) + " on every axis, got extent " + fmt(e));
             ok = false;
           }
         }
-        // Two overlapping lattices would put particles almost on top of each other, a density
-        // far above rest that the first step would blow apart.
-        for (const auto& [j, other] : accepted) {
-          if (overlap(box, other)) {
-            rd.fail_text(p, "expected a block that does not overlap fluid_blocks[" + std::to_string(j) +
-                                "] " + fmt_box(other.min, other.max) + ", got " + fmt_box(*lo, *hi));
-            ok = false;
-            break;
-          }
-        }
-        accepted.emplace_back(i, box);
         if (ok) scene.fluid_blocks.push_back(FluidBlock{box, *vel});
       }
     }
@@ -1010,6 +1001,14 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
     read_render(rd, *r, scene.render);
   }
 
+  if (!rd.errors().empty()) throw_all(rd.errors());
+  // Bounds of the scene as a whole, once every value is valid, so that run, compare and bench
+  // all refuse before anything is sampled or allocated: lengths the engine's floats can hold
+  // (scene/precision_bounds.h), a time step and a step count that can end (scene/time_bounds.h),
+  // and particles, grid cells and memory this engine and this machine can hold (scene/scene_size.h).
+  for (const SceneProblem& p : precision_problems(scene)) rd.fail_text(p.key, p.text);
+  for (const SceneProblem& p : time_bound_problems(scene)) rd.fail_text(p.key, p.text);
+  if (auto p = size_problem(scene, estimate_scene_size(scene), machine_size_limits())) rd.fail_text(p->key, p->text);
   if (!rd.errors().empty()) throw_all(rd.errors());
   return scene;
 }
