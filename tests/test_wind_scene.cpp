@@ -195,22 +195,26 @@ TEST(WindScene, Figure9ScenesAreThePapers) {
                 {"wind_block_x18_z05", true, {-18, 0, -0.5}},
                 {"wind_block_x15_z8", true, {-15, 0, -8}},
                 {"wind_block_x10", true, {-10, 0, 0}}};
+  // The paper writes x, y, z with y up; our z is up: a paper vector (a, b, c) is our (a, c, b).
+  const auto ours = [](glm::dvec3 p) { return glm::dvec3(p.x, p.z, p.y); };
   for (const auto& c : scenes) {
     SCOPED_TRACE(c.name);
     const dfpbf::Scene s = dfpbf::load_scene(std::string(DFPBF_SOURCE_DIR "/scenes/") + c.name + ".json");
-    EXPECT_EQ(s.container.max - s.container.min, glm::dvec3(6, 5, 3));  // 6L x 5L x 3L, L = 1 m
+    EXPECT_EQ(s.container.max - s.container.min, ours({6, 5, 3}));  // 6L x 5L x 3L, L = 1 m: 5 m tall
     ASSERT_EQ(s.fluid_blocks.size(), 1u);
     const dfpbf::Box& b = s.fluid_blocks[0].box;
-    EXPECT_EQ(b.max - b.min, glm::dvec3(5, 1, 2));  // 5L x L x 2L
-    EXPECT_EQ(b.min.z, s.container.min.z);        // on the floor, away from the walls
-    EXPECT_NEAR(2.0 / (2.0 * s.particle_radius), 37.0, 1e-9) << "2 m a whole number of spacings";
+    EXPECT_EQ(b.max - b.min, ours({5, 1, 2}));  // 5L x L x 2L: a pool 1 m deep
+    EXPECT_EQ(b.min.z, s.container.min.z);      // on the floor, away from the walls
+    EXPECT_NEAR(b.min.x + b.max.x, s.container.min.x + s.container.max.x, 1e-12);
+    EXPECT_NEAR(b.min.y + b.max.y, s.container.min.y + s.container.max.y, 1e-12);
     const std::size_t fluid = dfpbf::sample_scene(s).fluid_positions.size();
     EXPECT_EQ(fluid, 59616u);
     EXPECT_NEAR(static_cast<double>(fluid), 57900.0, 0.05 * 57900.0) << "the paper's 57.9k";
     EXPECT_EQ(s.time.dt, 0.005);
     EXPECT_EQ(s.wind.enabled, c.wind);
     if (!c.wind) continue;
-    EXPECT_EQ(s.wind.velocity, c.velocity);
+    EXPECT_EQ(s.wind.velocity, ours(c.velocity));
+    EXPECT_EQ(s.wind.velocity.z, 0.0) << "both of the paper's winds are horizontal";
     EXPECT_EQ(s.wind.pulse.form, dfpbf::WindPulseForm::seconds);
     EXPECT_EQ(s.wind.pulse.period, 6.0);
     EXPECT_EQ(s.wind.pulse.width, 0.75);
