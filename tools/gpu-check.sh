@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
@@ -11,7 +11,13 @@
 #   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
 #   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
-#   frames) and runs tools/bench-render.sh into $OUT/render: tools/gpu-check.sh render)
+#   frames) and runs tools/bench-render.sh into $OUT/render: tools/gpu-check.sh render;
+#   random runs the randomized scenes of tests/test_random_scenes.cpp on the CUDA backend at
+#   20k-200k particles (RANDOM_SCENES=N of them, default 40); tables the paper's Tables 1 and 2
+#   (tools/paper-tables.sh) into $OUT/tables; stress the scenes that used to explode (issue 15):
+#   scenes/stress/*, the thrown blocks with 1-8 threads a particle and the non-deterministic sort;
+#   wind1m15s the 1M wind block for its 15 s; tall10m the 9.8M tall dam break past its old
+#   blow-up at step 53)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -23,7 +29,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render)
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -241,6 +247,53 @@ if has lanes; then
       note "$(bench_line lanes$l-1m "$OUT/lanes$l-1m.csv")"
   done
 fi
+
+if has random; then
+  (cd $BUILD && DFPBF_RANDOM_SCENES_BACKEND=cuda DFPBF_RANDOM_SCENES_PARTICLES=20000:200000 \
+     DFPBF_RANDOM_SCENES=${RANDOM_SCENES:-40} DFPBF_RANDOM_SCENES_SEED=${RANDOM_SEED:-1001} \
+     timeout 420 ./tests/dfpbf_tests --gtest_filter='RandomScenes.*' >"$OUT/random-cuda.log" 2>&1)
+  note "random scenes on cuda: rc $? $(grep -E '^random scenes' "$OUT/random-cuda.log")"
+  grep -E '^\[  (PASSED|FAILED|SKIPPED) |seed [0-9]+ \(' "$OUT/random-cuda.log" | head -12
+fi
+
+if has tables; then
+  tools/paper-tables.sh --backend cuda --bin $BIN --out "$OUT/tables" >"$OUT/tables.md" 2>"$OUT/tables.err"
+  note "paper tables: rc $? ($OUT/tables.md)"
+  cat "$OUT/tables.md" "$OUT/tables.err"
+fi
+
+stress_run() {  # name scene args...: a whole run, its last line and safeguards in the summary
+    local name=$1 scene=$2; shift 2
+    $BIN run "$scene" --backend cuda --no-frames --quiet --out "$OUT/stress/$name" "$@" >"$OUT/stress/$name.log" 2>&1
+    local rc=$?
+    note "stress $name: rc $rc; $(grep -E '^done:|failed|error' "$OUT/stress/$name.log" | head -1 | cut -c1-160); $(grep -E 'safeguards' "$OUT/stress/$name.log" | sed 's/^ *//' | cut -c1-160)"
+    local stats
+    stats=$(python3 - "$OUT/stress/$name" <<'PY'
+import csv, glob, sys
+f = (glob.glob(sys.argv[1] + "/metrics.csv") + glob.glob(sys.argv[1] + "/metrics.csv.partial"))[:1]
+rows = list(csv.DictReader(open(f[0]))) if f else []
+if rows:
+    print("%d steps, vmax %.2f m/s, rho_max %.4f, density iterations %.1f a step, %.2f ms a step" % (
+        len(rows), max(float(r["velocity_max"]) for r in rows), max(float(r["density_max"]) for r in rows),
+        sum(float(r["density_iterations"]) for r in rows) / len(rows), sum(float(r["ms_total"]) for r in rows) / len(rows)))
+PY
+)
+    [ -z "$stats" ] || note "   $stats"
+}
+mkdir -p "$OUT/stress"
+if has stress; then
+  stress_run off_lattice_corner scenes/stress/off_lattice_corner.json
+  for m in rdfpbf dfpbf; do
+    for l in 1 2 4 8; do
+      DFPBF_CUDA_LANES=$l stress_run thrown-$m-lanes$l scenes/stress/blocks_thrown_4ms.json --method $m
+    done
+    DFPBF_CUDA_DETERMINISTIC=0 stress_run thrown-$m-nondet scenes/stress/blocks_thrown_4ms.json --method $m
+  done
+fi
+# The main job at scale: Figure 9's wind block at 1.0M particles for its whole 15 s.
+has wind1m15s && stress_run wind-1m-15s scenes/wind_block_x18_z05.json --set particle_radius=0.010638298
+# The 9.8M dam break (the tall 73.4k block at r = 0.005) past step 53, where it used to blow up.
+has tall10m && stress_run tall-10m-70steps scenes/tall_dam_break_73k.json --set particle_radius=0.005 --steps 70
 
 echo
 echo "==================== summary ===================="
