@@ -306,7 +306,8 @@ TEST(Cuda, RunsRepeatBitForBit) {
 TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
   REQUIRE_GPU();
   Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
-  scene.clamp_to_container = false;
+  scene.clamp_to_container = false;  // the clamp would stop it at the wall, sub-steps slow it down
+  scene.time.max_courant = 0.0;
   InitialState st = sample_scene(scene);
   st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);
   Simulation sim(scene, make_gpu(scene, st));
@@ -317,6 +318,39 @@ TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
     EXPECT_NE(std::string(e.what()).find("particle 17"), std::string::npos) << e.what();
   }
 }
+// The density solver's trust region (cuda/physics/correction_bound.cuh) on a compressed start,
+// with a bound small enough that it shortens many corrections in the first iteration: the GPU
+// shortens the same ones as the CPU (up to corrections within rounding of the bound), moves the
+// particles the same, and reports the same first particle.
+TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  scene.solver.max_correction = 0.02;
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const InitialState st = test::random_compressed_state(scene, seed);
+  auto cpu = test::make_cpu_backend(scene, st);
+  auto gpu = make_gpu(scene, st);
+  for (Backend* b : {static_cast<Backend*>(cpu.get()), gpu.get()}) {
+    b->predict(0.005f);
+    ASSERT_FALSE(b->build_neighbourhoods().found);
+    b->compute_alpha();
+    b->density_iteration(0.1f);
+    b->update_velocities(0.005f);
+    b->finish_step();
+  }
+  const BoundReport rc = cpu->take_bound_report(), rg = gpu->take_bound_report();
+  ASSERT_GT(rc.count, 100u) << "the bound should act on a compressed start";
+  EXPECT_NEAR(static_cast<double>(rg.count), static_cast<double>(rc.count), 2.0 + 0.01 * rc.count);
+  EXPECT_EQ(rg.id, rc.id);
+  EXPECT_NEAR(rg.density_ratio, rc.density_ratio, 1e-5);
+  EXPECT_EQ(rg.fluid_neighbours, rc.fluid_neighbours);
+  EXPECT_EQ(rg.boundary_neighbours, rc.boundary_neighbours);
+  const State c = by_id(state_of(*cpu)), g = by_id(state_of(*gpu));
+  EXPECT_LT(max_rel(g.x, c.x), 1e-5) << "positions after the bounded iteration";
+  EXPECT_EQ(cpu->take_bound_report().count, 0u) << "a report is taken once";
+}
+
 // The wind's noise: the GPU gives the CPU's bits exactly (cuda/physics/perlin_noise.cuh writes
 // every float operation with round-to-nearest intrinsics on the device, so nothing is fused).
 TEST(Cuda, PerlinNoiseEqualsTheCpuBitForBit) {

@@ -200,6 +200,35 @@ TEST(EngineSimulation, SolveLoopHonoursTheStopRule) {
   for (int k = 0; k + 1 < r.iterations; ++k) EXPECT_GT(errors[static_cast<std::size_t>(k)], 1e-4) << "iteration " << k;
 }
 
+// The trust region (cuda/physics/correction_bound.cuh): no particle's correction in an iteration
+// is longer than solver.max_correction radii, the report counts those it shortened, and without
+// the bound the same iteration moves particles farther.
+TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
+  Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  s.clamp_to_container = false;  // so that every displacement is the correction's own
+  const InitialState st = test::random_compressed_state(s, 11u);
+  double longest[2] = {0.0, 0.0};
+  uint32_t counted[2] = {0, 0};
+  for (int bounded = 0; bounded < 2; ++bounded) {
+    s.solver.max_correction = bounded ? 0.05 : 0.0;
+    auto b = test::make_cpu_backend(s, st);
+    b->predict(0.005f);
+    ASSERT_FALSE(b->build_neighbourhoods().found);
+    b->compute_alpha();
+    const std::vector<Vec3> before = b->predicted_positions();
+    b->density_iteration(0.1f);
+    for (std::size_t i = 0; i < before.size(); ++i)
+      longest[bounded] = std::max(longest[bounded], static_cast<double>(length(b->predicted_positions()[i] - before[i])));
+    b->update_velocities(0.005f);
+    b->finish_step();
+    counted[bounded] = b->take_bound_report().count;
+  }
+  EXPECT_GT(longest[0], 0.05 * 0.025 * 1.5) << "the unbounded iteration moves farther";
+  EXPECT_LE(longest[1], 0.05 * 0.025 * (1.0 + 1e-4));  // float positions near 0.3 m: 3e-8 apart
+  EXPECT_EQ(counted[0], 0u);
+  EXPECT_GT(counted[1], 0u);
+}
+
 TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
   Scene s = small_dam_break(Method::dfpbf);
   s.solver.max_density_iterations = 1000;
