@@ -74,7 +74,9 @@ __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD*
     const double error = scale * t.sum / particles;
     c->error = error;
     c->max = t.max;
-    if (!keep_iterating(rule, error, k + 1)) c->last = k;
+    // t.max is the largest rho / rho0 in a density solve (and 0 in a divergence solve, whose rule
+    // has no largest threshold).
+    if (!keep_iterating(rule, error, k + 1, t.max - 1.0)) c->last = k;
   }
 }
 

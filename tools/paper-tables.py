@@ -73,13 +73,19 @@ def main():
         sys.exit(f"paper-tables: {a.dir}: no such folder")
     where = ", ".join(x for x in (a.card, f"commit {a.commit}" if a.commit else "") if x)
 
-    print(f"Table 1: mean iterations a step over the run, 34.8k dam break{', ' + where if where else ''}")
+    for prefix, step in (("table1", "fixed dt = 0.005 s"), ("table1cfl", "CFL step, dt <= 0.005 s")):
+        table1(a.dir, prefix, step, where)
+    table2(a.dir, where)
+
+
+def table1(folder, prefix, step, where):
+    print(f"Table 1: mean iterations a step over the run, 34.8k dam break, {step}{', ' + where if where else ''}")
     print()
     print("| method | eta | density (ours) | velocity (ours) | total (ours) | paper density | paper velocity | paper total | rho_max | steps at cap |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for eta_name, k in (("0.01 %", 0), ("0.001 %", 1)):
         for m in ("pbf", "dfpbf", "rdfpbf"):
-            run = read_run(os.path.join(a.dir, f"table1-{m}-{'1e-4' if k == 0 else '1e-5'}"))
+            run = read_run(os.path.join(folder, f"{prefix}-{m}-{'1e-4' if k == 0 else '1e-5'}"))
             pd, pv, pt = PAPER_TABLE1[m][k]
             if not run or run["steps"] == 0:
                 print(f"| {m} | {eta_name} | not run | | | {pd} | {pv} | {pt} | | |")
@@ -87,6 +93,9 @@ def main():
             print(f"| {m} | {eta_name} | {run['density']:.1f}{mark(run)} | {run['velocity']:.1f} | "
                   f"{run['density'] + run['velocity']:.1f} | {pd} | {pv} | {pt} | {run['rho_max']:.4f} | {run['capped']} |")
     print()
+
+
+def table2(folder, where):
     print(f"Table 2: mean density-solver time a step, dt = 0.005 s, eta = 0.01 %{', ' + where if where else ''}")
     print()
     print("| particles | PBF ms (paper) | RPBF ms (paper) | rDFPBF ms (paper) | iterations PBF / RPBF / rDFPBF | speed-up rDFPBF |")
@@ -95,7 +104,7 @@ def main():
         cells, its = [], []
         ours_rd = None
         for i, m in enumerate(("pbf", "rpbf", "rdfpbf")):
-            run = read_run(os.path.join(a.dir, f"table2-{m}-{s}"))
+            run = read_run(os.path.join(folder, f"table2-{m}-{s}"))
             paper = PAPER_TABLE2[s][i]
             if not run or run["steps"] == 0:
                 cells.append(f"not run ({paper})")

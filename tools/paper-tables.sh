@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Table 1 (PBF, DFPBF, rDFPBF iterations on the 34.8k dam break at eta = 0.01 % and 0.001 %) and
+# Table 1 (PBF, DFPBF, rDFPBF iterations on the 34.8k dam break at eta = 0.01 % and 0.001 %, with
+# the fixed dt = 0.005 s and with the CFL step) and
 # Table 2 (the density solver's time a step of PBF, RPBF and rDFPBF on the four dam breaks at
 # 0.01 %) of the paper, from whole 3 s runs of the shipped scenes at dt = 0.005 s, then the tables
 # as markdown (tools/paper-tables.py).
@@ -27,7 +28,12 @@ run() {  # name scene args...
     >"$out/$name.log" 2>&1 || echo "paper-tables: $name failed: $(tail -2 "$out/$name.log" | tr '\n' ' ')" >&2
 }
 for eta in 1e-4 1e-5; do
-  for m in pbf dfpbf rdfpbf; do run "table1-$m-$eta" dam_break_35k --method $m --set solver.density_error=$eta; done
+  for m in pbf dfpbf rdfpbf; do
+    run "table1-$m-$eta" dam_break_35k --method $m --set solver.density_error=$eta
+    # The paper's default step is adaptive (its section 4: "unless otherwise stated"), and Table 1
+    # states none: the same runs with the CFL step, dt = 0.005 s its upper clamp.
+    run "table1cfl-$m-$eta" dam_break_35k --method $m --set solver.density_error=$eta --set time.mode=cfl
+  done
 done
 for s in 19k 35k 58k 73k; do
   for m in pbf rpbf rdfpbf; do run "table2-$m-$s" "dam_break_$s" --method $m; done

@@ -12,11 +12,15 @@ struct StopRule {
   double threshold;    // eta (density) or eta_v (divergence)
   int min_iterations;  // at least this many
   int max_iterations;  // at most this many (>= 1)
+  // The density solver's second criterion (solver.max_density_error, not in the paper): go on
+  // while the largest rho_i / rho0 - 1 is above this, too; huge (the default) switches it off.
+  double largest_threshold = 1e300;
 };
 
-// After `done` iterations whose last error was `error`: run another?
-DFPBF_HD inline bool keep_iterating(const StopRule& rule, double error, int done) {
-  return (error > rule.threshold || done < rule.min_iterations) && done < rule.max_iterations;
+// After `done` iterations whose last mean error was `error` and largest `largest`: run another?
+DFPBF_HD inline bool keep_iterating(const StopRule& rule, double error, int done, double largest = 0.0) {
+  return (error > rule.threshold || largest > rule.largest_threshold || done < rule.min_iterations) &&
+         done < rule.max_iterations;
 }
 
 // Exactly one iteration, whatever its error (the single-iteration entry points and tests).

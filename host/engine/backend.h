@@ -115,7 +115,7 @@ class Backend {
     do {
       d = density_iteration(omega);
       ++r.iterations;
-    } while (keep_iterating(rule, d.error, r.iterations));
+    } while (keep_iterating(rule, d.error, r.iterations, d.max_density - 1.0));
     r.error = d.error;
     r.max_density = d.max_density;
     return r;

@@ -160,7 +160,8 @@ void Simulation::substep(double dt_double, const std::optional<WindStep>& wind, 
   b.phase_begin(Phase::density);
   b.start_density_solve(omega);
   const SolveResult d =
-      b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations});
+      b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations,
+                                      s.max_density_error > 0.0 ? s.max_density_error : 1e300});
   b.phase_end(Phase::density);
   r.density_iterations += d.iterations;
   r.density_error = d.error;

@@ -583,18 +583,21 @@ void ReferenceSolver::substep(long step_number, const PulseCounter::Blow& blow, 
   // (Algorithm A1 measures, corrects, then tests), so at least one iteration always runs.
   start_density_solve();
   {
+    // The second criterion (not in the paper, solver.max_density_error > 0): also go on while the
+    // largest rho_i / rho0 - 1 of the iteration's measurement is above it.
+    const double largest = sv.max_density_error > 0.0 ? sv.max_density_error : 1e300;
     int k = 0;
-    double err = 0.0;
+    double err = 0.0, rmax = 0.0;
     do {
       err = density_iteration();
       ++k;
-    } while ((err > sv.density_error || k < sv.min_density_iterations) &&
+      rmax = 0.0;  // rho_ holds this iteration's measurement (4.1)
+      for (double rho : rho_) rmax = std::max(rmax, rho);
+    } while ((err > sv.density_error || rmax - 1.0 > largest || k < sv.min_density_iterations) &&
              k < sv.max_density_iterations);
     report.density_iterations += k;
     report.density_error = err;
     report.density_capped = report.density_capped || (k >= sv.max_density_iterations && err > sv.density_error);
-    double rmax = 0.0;  // rho_ still holds the measurement of the last iteration (4.1)
-    for (double rho : rho_) rmax = std::max(rmax, rho);
     report.density_max = std::max(report.density_max, rmax);
   }
 

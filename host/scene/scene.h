@@ -68,6 +68,10 @@ struct SolverSettings {
   // The density solver's trust region (docs/physics.md, "A step that cannot explode"): a
   // particle's correction in one iteration is at most this many particle radii; 0 is no bound.
   double max_correction = 0.5;
+  // The density solver's second stop criterion (docs/physics.md, step 4): it goes on while the
+  // largest rho_i / rho0 - 1 is above this as well as while the mean is above eta; 0 is the
+  // paper's rule alone.
+  double max_density_error = 0.03;
 };
 
 struct TimeSettings {

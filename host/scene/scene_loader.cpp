@@ -67,6 +67,7 @@ const SchemaNode& schema() {
     for (const char* k : kSolverKeys) solver.push_back(leaf(k));
     solver.push_back(leaf("warm_start"));  // optional: 0, the paper's solver, when absent
     solver.push_back(leaf("max_correction"));  // optional: 0.5 radii when absent
+    solver.push_back(leaf("max_density_error"));  // optional: 0.03 when absent
     return object("", {
         text_leaf("name"),
         text_leaf("description"),
@@ -691,6 +692,7 @@ void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   const Rule share{"a number in [0, 1]", [](double x) { return x >= 0.0 && x <= 1.0; }};
   if (auto v = rd.number(s, p, "warm_start", share, 0.0)) out.warm_start = *v;
   if (auto v = rd.number(s, p, "max_correction", non_negative(), 0.5)) out.max_correction = *v;
+  if (auto v = rd.number(s, p, "max_density_error", non_negative(), 0.03)) out.max_density_error = *v;
 }
 
 // ---------------------------------------------------------------------------------------------
