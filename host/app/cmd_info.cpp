@@ -36,7 +36,7 @@ int info_command() {
       std::printf("        %s\n", e.what());
     }
   }
-  std::printf("methods: pbf, rpbf, dfpbf, rdfpbf\n");
+  std::printf("methods: pbf, rpbf, dfpbf, rdfpbf, pbf_equality\n");
 #if defined(DFPBF_HAVE_RENDER)
   try {
     // The device the CUDA backend would take (--backend auto picks device 0 when there is one).
