@@ -54,8 +54,16 @@ inline Simulation make_simulation(const Scene& scene) {
 }
 
 // Rounds a double vector set to float, so engine and reference see bit-equal inputs.
+// Through a volatile float: GCC 12 at -O2 dropped the double -> float -> double round trip of
+// x and y in the plain form `p = dvec3(float(p.x), float(p.y), float(p.z))` here (only z was
+// converted), so engine and reference got boundary positions a float ulp apart and disagreed
+// about pairs within rounding of h (test_engine_vs_reference.cpp, seed 2413670114).
+inline double rounded_to_float(double d) {
+  volatile float f = static_cast<float>(d);
+  return static_cast<double>(f);
+}
 inline void round_to_float(std::vector<glm::dvec3>& v) {
-  for (auto& p : v) p = glm::dvec3(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+  for (auto& p : v) p = glm::dvec3(rounded_to_float(p.x), rounded_to_float(p.y), rounded_to_float(p.z));
 }
 
 // Fresh random inputs for the phase tests: a jittered, slightly compressed lattice (spacing

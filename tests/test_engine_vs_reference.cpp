@@ -7,6 +7,9 @@
 #include <glm/geometric.hpp>
 
 #include <gtest/gtest.h>
+#include <tuple>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <cmath>
@@ -73,7 +76,9 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   const float dt = 0.005f;
 
   // Fresh random inputs every run of the test: the seed comes from the clock, and is printed.
-  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  // DFPBF_TEST_SEED repeats a failing case.
+  const unsigned seed = std::getenv("DFPBF_TEST_SEED") ? static_cast<unsigned>(std::strtoul(std::getenv("DFPBF_TEST_SEED"), nullptr, 10))
+                                                       : static_cast<unsigned>(std::random_device{}());
   SCOPED_TRACE("seed " + std::to_string(seed));
   const InitialState st = test::random_compressed_state(scene, seed);
   const std::size_t n = st.fluid_positions.size();
@@ -126,6 +131,28 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
       const long ref_count = static_cast<long>(ref.boundary_neighbours()[id].size());
       ASSERT_LE(std::abs(engine_count - ref_count), near_h) << "particle " << id;
     }
+    // From here on both use the engine's sets (in the reference's indices, sorted as its own): a
+    // pair within rounding of h that only one of them has would count once the corrections move
+    // it closer (seed 2413670114: one boundary pair, a density 1e-4 apart two iterations later).
+    std::map<std::tuple<double, double, double>, int> boundary_index;
+    const auto& rb = ref.boundary_positions();
+    for (std::size_t b = 0; b < rb.size(); ++b) boundary_index[{rb[b].x, rb[b].y, rb[b].z}] = static_cast<int>(b);
+    const auto& ebx = eng->boundary_positions();
+    const auto& bi = eng->boundary_neighbour_indices();
+    std::vector<std::vector<int>> nf(n), nb(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const uint32_t id = ids[k];
+      for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) nf[id].push_back(static_cast<int>(ids[fi[e]]));
+      for (uint32_t e = bo[k]; e < bo[k + 1]; ++e) {
+        const Vec3 p = ebx[bi[e]];
+        const auto found = boundary_index.find({p.x, p.y, p.z});
+        ASSERT_NE(found, boundary_index.end()) << "an engine boundary particle the reference does not have";
+        nb[id].push_back(found->second);
+      }
+      std::sort(nf[id].begin(), nf[id].end());
+      std::sort(nb[id].begin(), nb[id].end());
+    }
+    ref.set_neighbours(std::move(nf), std::move(nb));
   }
 
   eng->compute_alpha();

@@ -229,6 +229,28 @@ TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
   EXPECT_GT(counted[1], 0u);
 }
 
+// PBF as the field runs it (docs/physics.md, "PBF"): on the paper's 19.3k dam break, PBF and RPBF
+// meet eta = 0.01 % in every step within 30 iterations (7.8 and 6.8 a step measured over the first
+// 200 steps), with the largest density under 1.03 rho0; Macklin & Mueller's equality form
+// (pbf_equality) does not meet eta there at all.
+TEST(EngineSimulation, PbfAndRpbfMeetEtaOnThePapersDamBreak) {
+  for (Method m : {Method::pbf, Method::rpbf}) {
+    Scene s = load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_19k.json", {{"solver.method", to_string(m)}});
+    Simulation sim = test::make_simulation(s);
+    for (int k = 0; k < 25; ++k) {
+      const StepReport r = sim.step();
+      EXPECT_LE(r.density_error, s.solver.density_error) << to_string(m) << " step " << r.step;
+      EXPECT_LE(r.density_iterations, 30 * r.substeps) << to_string(m) << " step " << r.step;
+      EXPECT_LE(r.density_max, 1.03) << to_string(m) << " step " << r.step;
+    }
+  }
+  Scene eq = load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_19k.json", {{"solver.method", "pbf_equality"}});
+  Simulation sim = test::make_simulation(eq);
+  int met = 0;
+  for (int k = 0; k < 2; ++k) met += sim.step().density_error <= eq.solver.density_error;
+  EXPECT_EQ(met, 0) << "the equality form was expected to miss eta (it did in every step measured)";
+}
+
 TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
   Scene s = small_dam_break(Method::dfpbf);
   s.solver.max_density_iterations = 1000;

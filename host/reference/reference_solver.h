@@ -40,6 +40,13 @@ class ReferenceSolver {
   // The phases, for tests that feed both engine and reference the same inputs. They act on
   // predicted_positions() / velocities() as they stand.
   void find_neighbours();                 // step 2 at the predicted positions
+  // Step 2's sets given from outside (fluid and boundary indices of this solver's particles), for
+  // tests that feed the engine and the reference the same sets: pairs within rounding of h are in
+  // one and not the other, and once the density iterations move them closer they count.
+  void set_neighbours(std::vector<std::vector<int>> fluid, std::vector<std::vector<int>> boundary) {
+    nf_ = std::move(fluid);
+    nb_ = std::move(boundary);
+  }
   void compute_alpha();                   // step 3
   void start_density_solve();             // step 4.0, the warm start (nothing when theta = 0)
   double density_iteration();             // step 4.1-4.6 once; returns err_k
