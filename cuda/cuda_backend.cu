@@ -586,10 +586,10 @@ class CudaBackend final : public Backend {
     return r;
   }
 
-  BoundReport take_bound_report() override {
+  BoundReport take_bound_report(bool with_particle) override {
     BoundReport b;
     b.count = bound_count_seen_;
-    if (b.count > 0 && bound_first_seen_ < n_) {
+    if (with_particle && b.count > 0 && bound_first_seen_ < n_) {
       const uint32_t k = bound_first_seen_;
       DFPBF_CUDA_CHECK(cudaMemcpy(&b.id, id_.data() + k, sizeof(uint32_t), cudaMemcpyDeviceToHost));
       DFPBF_CUDA_CHECK(cudaMemcpy(&b.position, x_.data() + k, sizeof(Vec3), cudaMemcpyDeviceToHost));

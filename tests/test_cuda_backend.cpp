@@ -339,7 +339,7 @@ TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
     b->update_velocities(0.005f);
     b->finish_step();
   }
-  const BoundReport rc = cpu->take_bound_report(), rg = gpu->take_bound_report();
+  const BoundReport rc = cpu->take_bound_report(true), rg = gpu->take_bound_report(true);
   ASSERT_GT(rc.count, 100u) << "the bound should act on a compressed start";
   EXPECT_NEAR(static_cast<double>(rg.count), static_cast<double>(rc.count), 2.0 + 0.01 * rc.count);
   EXPECT_EQ(rg.id, rc.id);
@@ -348,7 +348,7 @@ TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
   EXPECT_EQ(rg.boundary_neighbours, rc.boundary_neighbours);
   const State c = by_id(state_of(*cpu)), g = by_id(state_of(*gpu));
   EXPECT_LT(max_rel(g.x, c.x), 1e-5) << "positions after the bounded iteration";
-  EXPECT_EQ(cpu->take_bound_report().count, 0u) << "a report is taken once";
+  EXPECT_EQ(cpu->take_bound_report(true).count, 0u) << "a report is taken once";
 }
 
 // The wind's noise: the GPU gives the CPU's bits exactly (cuda/physics/perlin_noise.cuh writes

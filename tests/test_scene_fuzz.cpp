@@ -80,7 +80,8 @@ json base_scene() {
 }
 
 // Keys the base scene leaves out (optional, or exclusive with a key it has): set in turn too.
-const char* const kAbsentKeys[] = {"/solver/warm_start", "/solver/max_correction", "/time/max_courant",
+const char* const kAbsentKeys[] = {"/solver/warm_start", "/solver/max_correction", "/solver/max_density_error",
+                                   "/time/max_courant",
                                    "/time/max_substeps", "/wind/pulse/a3_period", "/wind/pulse/a3_pulse_width"};
 
 // Every key of the base scene, sections included, as JSON pointers.

@@ -221,7 +221,13 @@ TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
       longest[bounded] = std::max(longest[bounded], static_cast<double>(length(b->predicted_positions()[i] - before[i])));
     b->update_velocities(0.005f);
     b->finish_step();
-    counted[bounded] = b->take_bound_report().count;
+    const BoundReport report = b->take_bound_report(bounded == 1);
+    counted[bounded] = report.count;
+    if (bounded) {  // the first shortened particle, named for the run's log
+      EXPECT_LT(report.id, before.size());
+      EXPECT_GT(report.density_ratio, 1.0f) << "a compressed particle";
+      EXPECT_GT(report.fluid_neighbours, 0u);
+    }
   }
   EXPECT_GT(longest[0], 0.05 * 0.025 * 1.5) << "the unbounded iteration moves farther";
   EXPECT_LE(longest[1], 0.05 * 0.025 * (1.0 + 1e-4));  // float positions near 0.3 m: 3e-8 apart

@@ -4,8 +4,9 @@
 // the linearised constraints; it is trustworthy only for a displacement small against the
 // kernel's scale. A block that starts far from rest (27 % compressed at two walls) made the Jacobi
 // corrections grow from 1.6 r to 25 r over seven iterations of one step, particles passed through
-// each other (densities of 2.4 rho0) and the step threw them out at 60-150 m/s; the shipped scenes'
-// largest correction is 0.37 r, so the bound never acts there.
+// each other (densities of 2.4 rho0) and the step threw them out at 60-150 m/s. In the shipped
+// scenes it acts rarely: one correction in the quick-start run's 400 steps, at most 2 in a whole
+// rDFPBF run of the paper's dam breaks (docs/physics.md).
 #pragma once
 
 #include "cuda/core/host_device.cuh"

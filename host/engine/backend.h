@@ -130,8 +130,9 @@ class Backend {
   }
   // Step 9 and the checks.
   virtual FinishResult finish_step() = 0;
-  // The trust region's work since the last call (call after finish_step()).
-  virtual BoundReport take_bound_report() = 0;
+  // The trust region's work since the last call (call after finish_step()): the count always, the
+  // first particle's details only with `with_particle` (on the GPU they cost a few small copies).
+  virtual BoundReport take_bound_report(bool with_particle) = 0;
   virtual double max_speed() = 0;
 
   // Phase timing (host clocks on the CPU, events on a GPU).

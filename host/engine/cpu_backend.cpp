@@ -308,10 +308,10 @@ FinishResult CpuBackend::finish_step() {
   return r;
 }
 
-BoundReport CpuBackend::take_bound_report() {
+BoundReport CpuBackend::take_bound_report(bool with_particle) {
   BoundReport r;
   r.count = bound_count_;
-  if (r.count > 0 && bound_first_ < static_cast<long>(x_.size())) {
+  if (with_particle && r.count > 0 && bound_first_ < static_cast<long>(x_.size())) {
     const std::size_t k = static_cast<std::size_t>(bound_first_);
     r.id = id_[k];
     r.position = x_[k];

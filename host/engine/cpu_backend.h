@@ -32,7 +32,7 @@ class CpuBackend final : public Backend {
   void apply_wind(const WindStep& wind) override;
   double velocity_iteration(float dt, float omega) override;
   FinishResult finish_step() override;
-  BoundReport take_bound_report() override;
+  BoundReport take_bound_report(bool with_particle) override;
   double max_speed() override;
 
   void phase_begin(Phase p) override;

@@ -205,7 +205,8 @@ void Simulation::substep(double dt_double, const std::optional<WindStep>& wind, 
   const FinishResult f = b.finish_step();
   b.phase_end(Phase::finish);
   if (f.fault.found) fail(f.fault, "left the domain (outside the container grown by one support radius)");
-  const BoundReport bound = b.take_bound_report();
+  // The particle's details only for the first report, which the run logs.
+  const BoundReport bound = b.take_bound_report(first_bound_.count == 0);
   r.bounded_corrections += bound.count;
   if (bound.count > 0 && first_bound_.count == 0) {
     first_bound_ = bound;

@@ -22,7 +22,6 @@ class SimulationError : public std::runtime_error {
 
 EngineConfig make_engine_config(const Scene& scene);
 
-
 class Simulation {
  public:
   Simulation(const Scene& scene, std::unique_ptr<Backend> backend);
