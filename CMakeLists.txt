@@ -48,7 +48,6 @@ endif()
 # Scene description and sampling: the only code the engine and the reference share.
 add_library(dfpbf_scene STATIC
   host/scene/scene.cpp
-  host/scene/scene_loader.cpp
   host/scene/sampling.cpp
   host/scene/precision_bounds.cpp
   host/scene/scene_size.cpp
@@ -58,7 +57,8 @@ target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
 target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)
 
 # The independent double-precision reference.
-add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp host/reference/reference_wind.cpp)
+add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp host/reference/reference_wind.cpp
+                                   host/reference/reference_methods.cpp)
 target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 
 # The engine: per-particle physics in cuda/ (inline __host__ __device__), the OpenMP backend
@@ -70,7 +70,11 @@ add_library(dfpbf_engine STATIC
   host/engine/simulation.cpp
   host/engine/wind_schedule.cpp
   host/engine/cuda_tuning.cpp
-  host/engine/backend_factory.cpp)
+  host/engine/backend_factory.cpp
+  host/engine/method_registry.cpp
+  host/engine/methods/step_phases.cpp
+  host/engine/methods/pbf_method.cpp
+  host/engine/methods/dfpbf_method.cpp)
 target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
@@ -86,6 +90,11 @@ if(DFPBF_HAVE_CUDA)
   target_link_libraries(dfpbf_engine PUBLIC CUDA::cudart)
   target_compile_definitions(dfpbf_engine PUBLIC DFPBF_HAVE_CUDA=1)
 endif()
+
+# The scene reader: it takes method names and their defaults from the engine's registry.
+add_library(dfpbf_scene_loader STATIC
+  host/scene/scene_loader.cpp)
+target_link_libraries(dfpbf_scene_loader PUBLIC dfpbf_engine)
 
 # Output writers (metrics, VTK) and the command-line program.
 add_library(dfpbf_io STATIC
@@ -110,7 +119,7 @@ add_executable(dfpbf
   host/app/frame_output.cpp
   host/app/bench_frame_path.cpp
   host/app/scene_options.cpp)
-target_link_libraries(dfpbf PRIVATE dfpbf_engine dfpbf_reference dfpbf_io)
+target_link_libraries(dfpbf PRIVATE dfpbf_scene_loader dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})
 if(DFPBF_HAVE_RENDER)
   target_link_libraries(dfpbf PRIVATE dfpbf_render)

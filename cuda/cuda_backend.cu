@@ -443,12 +443,12 @@ class CudaBackend final : public Backend {
     return fault;
   }
 
-  void compute_alpha() override {
+  void compute_alpha(float epsilon) override {
     if (n_ == 0) return;
     const Neighbourhood nb = neighbourhood();
     with_lanes([&](auto lanes) {
       constexpr int L = decltype(lanes)::value;
-      alpha_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, config_.epsilon, alpha_.data());
+      alpha_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(nb, n_, epsilon, alpha_.data());
     });
     DFPBF_CUDA_LAUNCHED("alpha_kernel");
   }
@@ -475,25 +475,22 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_LAUNCHED("apply_position_kernel");
   }
 
-  DensityIterationResult density_iteration(float omega) override {
-    const SolveResult r = density_solve(omega, one_iteration());
+  DensityIterationResult density_iteration(const DensityParams& p) override {
+    const SolveResult r = density_solve(p, one_iteration());
     return DensityIterationResult{r.error, r.max_density};
   }
 
-  SolveResult density_solve(float omega, const StopRule& rule) override {
+  SolveResult density_solve(const DensityParams& p, const StopRule& rule) override {
     if (n_ == 0) return SolveResult{1, 0.0, 1.0};
     const Neighbourhood nb = neighbourhood();
-    TensileCorrection scorr{0.0f, 1.0f, 0.0f};
-    if (config_.scorr_k > 0.0f) {
-      const float dq = config_.scorr_dq * config_.kernel.h;
-      scorr = TensileCorrection{config_.scorr_k, config_.scorr_n, 1.0f / config_.kernel.w(dq * dq)};
-    }
+    const TensileCorrection scorr = p.scorr;
+    const float omega = p.omega;
     const SolveControl* c = control_.data();
     return solve(rule, density_hint_, [&](int k) {
       with_lanes([&](auto lanes) {
         constexpr int L = decltype(lanes)::value;
         density_lambda_kernel<L><<<lane_blocks(), kThreads, 0, stream_>>>(
-            nb, n_, config_.inequality, config_.recompute_alpha, config_.epsilon, alpha_.data(), lambda_.data(),
+            nb, n_, p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(), lambda_.data(),
             density_.data(), carried_.data(), multiplier_sum_.data(), partial_.data(), c, k);
       });
       DFPBF_CUDA_LAUNCHED("density_lambda_kernel");

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Every tests/test_*.cpp goes into one executable; ctest lists each test case on its own.
 file(GLOB DFPBF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(dfpbf_tests ${DFPBF_TEST_SOURCES})
-target_link_libraries(dfpbf_tests PRIVATE dfpbf_engine dfpbf_reference dfpbf_io GTest::gtest GTest::gtest_main)
+target_link_libraries(dfpbf_tests PRIVATE dfpbf_scene_loader dfpbf_engine dfpbf_reference dfpbf_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(dfpbf_tests PRIVATE
   DFPBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DFPBF_BINARY="$<TARGET_FILE:dfpbf>")

@@ -3,7 +3,9 @@
 #pragma once
 
 #include "engine/cpu_backend.h"
+#include "engine/methods/step_phases.h"
 #include "engine/simulation.h"
+#include "reference/reference_methods.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
 
@@ -16,7 +18,7 @@
 namespace dfpbf::test {
 
 // A closed box with one fluid block, every solver setting at its documented default.
-inline Scene box_scene(glm::dvec3 box_max, glm::dvec3 block_min, glm::dvec3 block_max, double r, Method method) {
+inline Scene box_scene(glm::dvec3 box_max, glm::dvec3 block_min, glm::dvec3 block_max, double r, std::string method) {
   Scene s;
   s.name = "test";
   s.source_path = "<test>";
@@ -25,7 +27,7 @@ inline Scene box_scene(glm::dvec3 box_max, glm::dvec3 block_min, glm::dvec3 bloc
   s.container.max = box_max;
   s.fluid_blocks.push_back(FluidBlock{Box{block_min, block_max}, glm::dvec3(0.0)});
   s.solver.method = method;
-  s.solver.omega = default_omega(method);
+  s.solver.omega = builtin_methods().find(method)->defaults.omega;
   s.time.dt = 0.005;
   return s;
 }
@@ -89,5 +91,15 @@ inline InitialState random_compressed_state(const Scene& scene, unsigned seed) {
   round_to_float(st.boundary_positions);
   return st;
 }
+
+// The density constraint's parameters of the scene's method, as its reference counterpart
+// names them, with the given omega: for tests that run the backend's phases one by one.
+inline DensityParams density_params_of(const Scene& s, float omega) {
+  const reference::ReferenceMethod& m = reference::reference_method(s.solver.method);
+  DensityParams p = density_params(s, !m.equality, m.alpha_every_iteration, m.alpha_every_iteration);
+  p.omega = omega;
+  return p;
+}
+inline float alpha_epsilon_of(const Scene& s) { return density_params_of(s, 0.0f).epsilon; }
 
 }  // namespace dfpbf::test

@@ -5,6 +5,7 @@
 // distributions whose output may differ between standard libraries).
 #pragma once
 
+#include "engine/method_registry.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
 
@@ -41,7 +42,7 @@ class SceneDice {
 // A description of the scene, for a failure message.
 inline std::string describe_random_scene(const Scene& s) {
   char buf[256];
-  std::string out = s.name + ": method " + to_string(s.solver.method);
+  std::string out = s.name + ": method " + s.solver.method;
   std::snprintf(buf, sizeof buf, ", r = %.4f, box (%.3f %.3f %.3f)..(%.3f %.3f %.3f)", s.particle_radius,
                 s.container.min.x, s.container.min.y, s.container.min.z, s.container.max.x, s.container.max.y,
                 s.container.max.z);
@@ -129,10 +130,10 @@ inline Scene random_scene(unsigned seed, const RandomSceneLimits& lim = {}) {
     s = grown;
   }
 
-  const Method methods[] = {Method::rdfpbf, Method::rdfpbf, Method::dfpbf, Method::pbf, Method::rpbf};
+  const std::string methods[] = {"rdfpbf", "rdfpbf", "dfpbf", "pbf", "rpbf"};
   s.solver.method = methods[d.pick(5)];
-  s.solver.omega = default_omega(s.solver.method);
-  s.solver.epsilon = default_epsilon(s.solver.method);
+  s.solver.omega = builtin_methods().find(s.solver.method)->defaults.omega;
+  s.solver.epsilon = builtin_methods().find(s.solver.method)->defaults.epsilon;
   s.solver.viscosity = 1e-3;
   s.time.mode = TimeStepMode::fixed;
   s.time.dt = 0.005;

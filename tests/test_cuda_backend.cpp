@@ -89,14 +89,14 @@ class LanesForThisScope {
 TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
   REQUIRE_GPU();
   for (const char* lanes : {"1", "4", "16"})
-  for (Method method : {Method::rdfpbf, Method::pbf}) {
+  for (std::string method : {"rdfpbf", "pbf"}) {
     const LanesForThisScope use(lanes);
     SCOPED_TRACE(std::string("threads a particle: ") + lanes);
     Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, method);
     scene.solver.viscosity = 0.01;
-    scene.solver.scorr_k = method == Method::pbf ? 0.1 : 0.0;
+    scene.solver.scorr_k = method == "pbf" ? 0.1 : 0.0;
     const unsigned seed = static_cast<unsigned>(std::random_device{}());
-    SCOPED_TRACE("seed " + std::to_string(seed) + ", method " + to_string(method));
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", method " + method);
     const InitialState st = test::random_compressed_state(scene, seed);
     auto cpu = test::make_cpu_backend(scene, st);
     auto gpu = make_gpu(scene, st);
@@ -109,11 +109,11 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     // two backends agree to rounding, not to the bit: everything is compared by particle id.
     const State c0 = by_id(state_of(*cpu)), g0 = by_id(state_of(*gpu));
     EXPECT_LT(max_rel(g0.x, c0.x), 1e-6) << "predicted positions";
-    cpu->compute_alpha();
-    gpu->compute_alpha();
+    cpu->compute_alpha(test::alpha_epsilon_of(scene));
+    gpu->compute_alpha(test::alpha_epsilon_of(scene));
     for (int it = 0; it < 3; ++it) {
-      const DensityIterationResult ec = cpu->density_iteration(omega);
-      const DensityIterationResult eg = gpu->density_iteration(omega);
+      const DensityIterationResult ec = cpu->density_iteration(test::density_params_of(scene, omega));
+      const DensityIterationResult eg = gpu->density_iteration(test::density_params_of(scene, omega));
       EXPECT_NEAR(eg.error, ec.error, 1e-4 * ec.error + 1e-8) << "iteration " << it;
       EXPECT_NEAR(eg.max_density, ec.max_density, 1e-5) << "iteration " << it;
       std::vector<float> rc, rg;
@@ -134,7 +134,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
       // an H100; 1.16e-4 on an H200 with PBF, 16 threads a particle).
       const double bound = 1e-5 * std::pow(10.0, it);
       EXPECT_LT(worst, bound) << "density, iteration " << it;
-      RecordProperty(std::string("density_worst_") + lanes + "_" + to_string(method) + "_" + std::to_string(it),
+      RecordProperty(std::string("density_worst_") + lanes + "_" + method + "_" + std::to_string(it),
                      std::to_string(worst));
     }
     cpu->update_velocities(dt);
@@ -147,7 +147,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     const State c2 = by_id(state_of(*cpu)), g2 = by_id(state_of(*gpu));
     // Velocities are (x* - x) / dt: the position differences above, times 200 (measured 2.4e-3).
     EXPECT_LT(max_rel(difference(g2.v, g1.v), difference(c2.v, c1.v)), 1e-2) << "viscosity";
-    if (uses_divergence_solver(method)) {
+    if (builtin_methods().find(method)->velocity_solver) {
       for (int it = 0; it < 3; ++it) {
         const double ec = cpu->velocity_iteration(dt, omega);
         const double eg = gpu->velocity_iteration(dt, omega);
@@ -167,7 +167,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
 // and leave the same bits.
 TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const unsigned seed = static_cast<unsigned>(std::random_device{}());
   SCOPED_TRACE("seed " + std::to_string(seed));
   const InitialState st = test::random_compressed_state(scene, seed);
@@ -182,8 +182,8 @@ TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
     for (Backend* b : {batched.get(), stepwise.get()}) {
       b->predict(dt);
       ASSERT_FALSE(b->build_neighbourhoods().found);
-      b->compute_alpha();
-      d[k] = k == 0 ? b->density_solve(omega, rule) : b->Backend::density_solve(omega, rule);
+      b->compute_alpha(test::alpha_epsilon_of(scene));
+      d[k] = k == 0 ? b->density_solve(test::density_params_of(scene, omega), rule) : b->Backend::density_solve(test::density_params_of(scene, omega), rule);
       b->update_velocities(dt);
       const StopRule vrule{rule.threshold * 1e-2, rule.min_iterations, rule.max_iterations};
       v[k] = k == 0 ? b->velocity_solve(dt, omega, vrule) : b->Backend::velocity_solve(dt, omega, vrule);
@@ -212,7 +212,7 @@ TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
 
 TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
-  const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
   auto gpu = make_gpu(scene, st);
   gpu->predict(0.0f);
@@ -242,7 +242,7 @@ TEST(Cuda, NeighbourSetsEqualBruteForce) {
 
 TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
   scene.solver.viscosity = 1e-3;
   const InitialState st = sample_scene(scene);
   Simulation sim(scene, make_gpu(scene, st));
@@ -266,7 +266,7 @@ TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {
 // would otherwise change what is carried into the next step).
 TEST(Cuda, WarmStartedStepsMatchTheCpuBackend) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
   scene.solver.viscosity = 1e-3;
   scene.solver.warm_start = 0.5;
   scene.solver.min_density_iterations = scene.solver.max_density_iterations = 6;
@@ -289,7 +289,7 @@ TEST(Cuda, WarmStartedStepsMatchTheCpuBackend) {
 
 TEST(Cuda, RunsRepeatBitForBit) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
   scene.solver.viscosity = 1e-3;
   const InitialState st = sample_scene(scene);
   State runs[2];
@@ -305,7 +305,7 @@ TEST(Cuda, RunsRepeatBitForBit) {
 
 TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, Method::rdfpbf);
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
   scene.clamp_to_container = false;  // the clamp would stop it at the wall, sub-steps slow it down
   scene.time.max_courant = 0.0;
   InitialState st = sample_scene(scene);
@@ -324,7 +324,7 @@ TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
 // particles the same, and reports the same first particle.
 TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   scene.solver.max_correction = 0.02;
   const unsigned seed = static_cast<unsigned>(std::random_device{}());
   SCOPED_TRACE("seed " + std::to_string(seed));
@@ -334,8 +334,8 @@ TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
   for (Backend* b : {static_cast<Backend*>(cpu.get()), gpu.get()}) {
     b->predict(0.005f);
     ASSERT_FALSE(b->build_neighbourhoods().found);
-    b->compute_alpha();
-    b->density_iteration(0.1f);
+    b->compute_alpha(test::alpha_epsilon_of(scene));
+    b->density_iteration(test::density_params_of(scene, 0.1f));
     b->update_velocities(0.005f);
     b->finish_step();
   }
@@ -384,7 +384,7 @@ TEST(Cuda, PerlinNoiseEqualsTheCpuBitForBit) {
 // agree to within 4 ulp of the larger of v and v + Delta v.
 TEST(Cuda, WindPhaseMatchesTheCpuBackend) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   scene.wind.enabled = true;
   scene.wind.velocity = glm::dvec3(-15.0, 0.0, -8.0);
   scene.wind.amplitude = 3.0;
@@ -423,7 +423,7 @@ TEST(Cuda, WindPhaseMatchesTheCpuBackend) {
 
 TEST(Cuda, WindyDamBreakStaysWithinCompareToleranceOfTheReference) {
   REQUIRE_GPU();
-  Scene scene = test::box_scene({1.0, 0.3, 0.8}, {0, 0, 0}, {0.36, 0.3, 0.42}, 0.015, Method::rdfpbf);
+  Scene scene = test::box_scene({1.0, 0.3, 0.8}, {0, 0, 0}, {0.36, 0.3, 0.42}, 0.015, "rdfpbf");
   scene.solver.viscosity = 1e-4;
   scene.wind.enabled = true;
   scene.wind.velocity = glm::dvec3(12.0, 0.0, 0.0);

@@ -22,7 +22,7 @@ using namespace dfpbf;
 namespace {
 
 struct PhaseCase {
-  Method method;
+  std::string method;
   KernelKind kernel;
   double scorr_k;
   const char* name;
@@ -155,14 +155,14 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
     ref.set_neighbours(std::move(nf), std::move(nb));
   }
 
-  eng->compute_alpha();
+  eng->compute_alpha(test::alpha_epsilon_of(scene));
   ref.compute_alpha();
   EXPECT_LT(relative_error(by_id(eng->alphas(), ids, to_double), ref.alphas()), 1e-5) << "alpha";
 
   // Three density iterations: density, lambda, the position correction and the error.
   for (int it = 0; it < 3; ++it) {
     const std::vector<glm::dvec3> before = ref.predicted_positions();
-    const DensityIterationResult e = eng->density_iteration(static_cast<float>(scene.solver.omega));
+    const DensityIterationResult e = eng->density_iteration(test::density_params_of(scene, static_cast<float>(scene.solver.omega)));
     const double err_ref = ref.density_iteration();
     const auto rho = by_id(eng->densities(), ids, to_double);
     EXPECT_LT(relative_error(rho, ref.densities()), 1e-5) << "density, iteration " << it;
@@ -174,7 +174,7 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
     // Keep both on exactly the same positions for the next phase.
     ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
   }
-  if (recomputes_alpha(pc.method)) return;  // the PBF family has no velocity phases of its own
+  if (reference::reference_method(pc.method).alpha_every_iteration) return;  // the PBF family has no velocity phases of its own
 
   eng->update_velocities(dt);
   ref.update_velocities();
@@ -203,16 +203,16 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
 
 INSTANTIATE_TEST_SUITE_P(
     Engine, EnginePhasesVsReference,
-    ::testing::Values(PhaseCase{Method::rdfpbf, KernelKind::cubic, 0.0, "rdfpbf_cubic"},
-                      PhaseCase{Method::dfpbf, KernelKind::poly6_spiky, 0.0, "dfpbf_poly6_spiky"},
-                      PhaseCase{Method::pbf, KernelKind::poly6_spiky, 0.1, "pbf_poly6_spiky_scorr"},
-                      PhaseCase{Method::rpbf, KernelKind::cubic, 0.0, "rpbf_cubic"},
-                      PhaseCase{Method::pbf_equality, KernelKind::cubic, 0.1, "pbf_equality_cubic_scorr"}),
+    ::testing::Values(PhaseCase{"rdfpbf", KernelKind::cubic, 0.0, "rdfpbf_cubic"},
+                      PhaseCase{"dfpbf", KernelKind::poly6_spiky, 0.0, "dfpbf_poly6_spiky"},
+                      PhaseCase{"pbf", KernelKind::poly6_spiky, 0.1, "pbf_poly6_spiky_scorr"},
+                      PhaseCase{"rpbf", KernelKind::cubic, 0.0, "rpbf_cubic"},
+                      PhaseCase{"pbf_equality", KernelKind::cubic, 0.1, "pbf_equality_cubic_scorr"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
   const double r = 0.025;
-  const Scene scene = test::box_scene({0.5, 0.4, 0.3}, {0.0, 0.0, 0.0}, {0.25, 0.4, 0.3}, r, Method::rdfpbf);
+  const Scene scene = test::box_scene({0.5, 0.4, 0.3}, {0.0, 0.0, 0.0}, {0.25, 0.4, 0.3}, r, "rdfpbf");
   InitialState st = sample_scene(scene);
   test::round_to_float(st.fluid_positions);
   test::round_to_float(st.boundary_positions);
@@ -242,7 +242,7 @@ TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
 // carried pushes, must match the reference.
 TEST(EngineWarmStart, MatchesReference) {
   const double r = 0.025;
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, Method::rdfpbf);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, "rdfpbf");
   scene.solver.omega = 0.1;
   scene.solver.warm_start = 1.0;
   const float omega = 0.1f;
@@ -262,7 +262,7 @@ TEST(EngineWarmStart, MatchesReference) {
     SCOPED_TRACE("step " + std::to_string(step));
     ASSERT_FALSE(eng->build_neighbourhoods().found);
     ref.find_neighbours();
-    eng->compute_alpha();
+    eng->compute_alpha(test::alpha_epsilon_of(scene));
     ref.compute_alpha();
     const auto& ids = eng->ids();
     const std::vector<glm::dvec3> before = ref.predicted_positions();
@@ -281,7 +281,7 @@ TEST(EngineWarmStart, MatchesReference) {
     ref.predicted_positions() = xe;
     int released = 0;
     for (int it = 0; it < 4; ++it) {
-      eng->density_iteration(omega);
+      eng->density_iteration(test::density_params_of(scene, omega));
       ref.density_iteration();
       const auto le = by_id(eng->lambdas(), ids, to_double);
       EXPECT_LT(relative_error(le, ref.lambdas()), 2e-4) << "lambda, iteration " << it;

@@ -20,8 +20,6 @@ EngineConfig grid_config(Vec3 lo, Vec3 hi, float h) {
   c.container_min = lo;
   c.container_max = hi;
   c.domain_margin = h;
-  c.epsilon = 1e-6f;
-  c.inequality = true;
   return c;
 }
 

@@ -2,6 +2,7 @@
 // docs/physics.md and the paper, not against numbers the reference itself produced: kernel
 // normalisation, rest density of the initial lattice, the solvers lowering their own error,
 // the boundary volumes of Akinci et al. 2012, and the bookkeeping of one step (Algorithm A4).
+#include "engine/method_registry.h"
 #include "reference/reference_solver.h"
 
 #include <gtest/gtest.h>
@@ -19,13 +20,12 @@ namespace {
 
 using dfpbf::InitialState;
 using dfpbf::KernelKind;
-using dfpbf::Method;
 using dfpbf::Scene;
 using dfpbf::reference::ReferenceSolver;
 
 constexpr double kR = 0.025;  // particle radius: s = 0.05, h = 0.1
 
-Scene make_scene(Method method, KernelKind kernel) {
+Scene make_scene(std::string method, KernelKind kernel) {
   Scene s;
   s.name = "reference-test";
   s.particle_radius = kR;
@@ -35,7 +35,7 @@ Scene make_scene(Method method, KernelKind kernel) {
   s.container.max = glm::dvec3(2.0);
   s.solver.method = method;
   s.solver.kernel = kernel;
-  s.solver.omega = (method == Method::rpbf || method == Method::rdfpbf) ? 0.1 : 0.0;
+  s.solver.omega = (method == "rpbf" || method == "rdfpbf") ? 0.1 : 0.0;
   s.time.mode = dfpbf::TimeStepMode::fixed;
   s.time.dt = 0.005;
   return s;
@@ -88,7 +88,7 @@ class ReferenceKernel : public ::testing::TestWithParam<KernelKind> {};
 
 // Midpoint quadrature on a fine grid over the cube [-h, h]^3 that holds the support ball.
 TEST_P(ReferenceKernel, IntegratesToOneOverTheBall) {
-  const Scene scene = make_scene(Method::dfpbf, GetParam());
+  const Scene scene = make_scene("dfpbf", GetParam());
   const ReferenceSolver ref(scene, InitialState{});
   const double h = scene.support_radius();
   const int n = 160;
@@ -109,7 +109,7 @@ TEST_P(ReferenceKernel, IntegratesToOneOverTheBall) {
 // For poly6_spiky the gradient is the Spiky one, whose own W = 15/(pi h^6)(h - r)^3 is also
 // normalised, so -3 holds for both kinds.
 TEST_P(ReferenceKernel, GradientIntegratesToZeroAndPointsInward) {
-  const Scene scene = make_scene(Method::dfpbf, GetParam());
+  const Scene scene = make_scene("dfpbf", GetParam());
   const ReferenceSolver ref(scene, InitialState{});
   const double h = scene.support_radius();
   const int n = 120;
@@ -152,7 +152,7 @@ TEST_P(ReferenceKernel, GradientIntegratesToZeroAndPointsInward) {
 // poly6_spiky the Spiky kernel 15/(pi h^6)(h - r)^3 (docs/physics.md pairs Poly6 W with Spiky
 // grad W). Central differences along a few directions.
 TEST_P(ReferenceKernel, GradientMatchesFiniteDifferences) {
-  const Scene scene = make_scene(Method::dfpbf, GetParam());
+  const Scene scene = make_scene("dfpbf", GetParam());
   const ReferenceSolver ref(scene, InitialState{});
   const double h = scene.support_radius();
   const double pi = 3.14159265358979323846;
@@ -189,19 +189,19 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ReferenceKernel,
 // Density
 
 struct MethodKernel {
-  Method method;
+  std::string method;
   KernelKind kernel;
 };
 
 std::string method_kernel_name(const ::testing::TestParamInfo<MethodKernel>& info) {
-  return std::string(to_string(info.param.method)) + "_" + kind_name(info.param.kernel);
+  return std::string(info.param.method) + "_" + kind_name(info.param.kernel);
 }
 
 const MethodKernel kAllCombinations[] = {
-    {Method::pbf, KernelKind::cubic},    {Method::rpbf, KernelKind::cubic},
-    {Method::dfpbf, KernelKind::cubic},  {Method::rdfpbf, KernelKind::cubic},
-    {Method::pbf, KernelKind::poly6_spiky}, {Method::rdfpbf, KernelKind::poly6_spiky},
-    {Method::pbf_equality, KernelKind::cubic}};
+    {"pbf", KernelKind::cubic},    {"rpbf", KernelKind::cubic},
+    {"dfpbf", KernelKind::cubic},  {"rdfpbf", KernelKind::cubic},
+    {"pbf", KernelKind::poly6_spiky}, {"rdfpbf", KernelKind::poly6_spiky},
+    {"pbf_equality", KernelKind::cubic}};
 
 class ReferenceDensity : public ::testing::TestWithParam<MethodKernel> {};
 
@@ -229,7 +229,7 @@ TEST_P(ReferenceDensity, RestingLatticeInteriorHasRestDensityAndZeroLambda) {
   // constraint, nobody moves.
   EXPECT_LT(err, 1e-12);
   EXPECT_LE(ref.densities()[centre], 1.0 + 1e-9);
-  if (GetParam().method == Method::dfpbf || GetParam().method == Method::rdfpbf) {
+  if (GetParam().method == "dfpbf" || GetParam().method == "rdfpbf") {
     double moved = 0.0;
     for (std::size_t i = 0; i < before.size(); ++i)
       moved = std::max(moved, glm::length(ref.predicted_positions()[i] - before[i]));
@@ -256,7 +256,7 @@ TEST_P(ReferenceDensity, CompressedBlockErrorDecreases) {
   ASSERT_GT(errs[0], 1e-2);
   EXPECT_LT(errs[1], errs[0]);
   EXPECT_LT(errs[2], errs[1]);
-  const bool inequality = GetParam().method == Method::dfpbf || GetParam().method == Method::rdfpbf;
+  const bool inequality = GetParam().method == "dfpbf" || GetParam().method == "rdfpbf";
   if (inequality) {
     for (int k = 3; k < 6; ++k) EXPECT_LT(errs[k], errs[k - 1]) << "iteration " << k + 1;
     EXPECT_LT(errs.back(), 0.1 * errs.front());
@@ -267,7 +267,7 @@ TEST_P(ReferenceDensity, CompressedBlockErrorDecreases) {
 // points from i toward j, so it moves a corner particle of a resting block outward compared
 // with the same iteration without it.
 TEST(ReferenceDensityScorr, RepelsOutward) {
-  Scene scene = make_scene(Method::pbf, KernelKind::cubic);
+  Scene scene = make_scene("pbf", KernelKind::cubic);
   const int n = 6;
   const InitialState st = fluid_only(lattice(n, n, n, scene.lattice_spacing()));
   glm::dvec3 moved[2];
@@ -288,7 +288,7 @@ TEST(ReferenceDensityScorr, RepelsOutward) {
   EXPECT_EQ(moved[0].x, 0.0);
   // ... and Macklin & Mueller's equality form pulls it inward.
   {
-    Scene eq = make_scene(Method::pbf_equality, KernelKind::cubic);
+    Scene eq = make_scene("pbf_equality", KernelKind::cubic);
     ReferenceSolver ref(eq, st);
     ref.find_neighbours();
     ref.compute_alpha();
@@ -296,7 +296,7 @@ TEST(ReferenceDensityScorr, RepelsOutward) {
     EXPECT_GT(ref.predicted_positions()[0].x - st.fluid_positions[0].x, 0.0);
   }
   // s_corr only for the PBF family: DFPBF ignores scorr_k.
-  Scene df = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene df = make_scene("dfpbf", KernelKind::cubic);
   df.solver.scorr_k = 0.1;
   ReferenceSolver ref(df, st);
   ref.find_neighbours();
@@ -311,7 +311,7 @@ INSTANTIATE_TEST_SUITE_P(Methods, ReferenceDensity, ::testing::ValuesIn(kAllComb
 // Positive-error particles get negative lambda (alpha < 0) and are pushed away from their
 // neighbours: two particles closer than the rest spacing, in a compressed cluster, separate.
 TEST(ReferenceDensityDirection, CorrectionSeparatesCompressedParticles) {
-  const Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  const Scene scene = make_scene("dfpbf", KernelKind::cubic);
   ReferenceSolver ref(scene, fluid_only(lattice(4, 4, 4, 0.6 * scene.lattice_spacing())));
   ref.find_neighbours();
   ref.compute_alpha();
@@ -331,7 +331,7 @@ TEST(ReferenceDensityDirection, CorrectionSeparatesCompressedParticles) {
 class ReferenceDivergence : public ::testing::TestWithParam<KernelKind> {};
 
 TEST_P(ReferenceDivergence, ConvergingFieldErrorDecreases) {
-  const Scene scene = make_scene(Method::rdfpbf, GetParam());
+  const Scene scene = make_scene("rdfpbf", GetParam());
   const int n = 10;
   const double s = scene.lattice_spacing();
   InitialState st = fluid_only(lattice(n, n, n, s));
@@ -354,7 +354,7 @@ TEST_P(ReferenceDivergence, ConvergingFieldErrorDecreases) {
 // v = -k (x - c) with div v = -3k gives C^v = +3k (the first-order consistency of the
 // discrete gradient on a full lattice, up to the lattice sum error).
 TEST_P(ReferenceDivergence, InteriorConstraintIsMinusDivergence) {
-  const Scene scene = make_scene(Method::dfpbf, GetParam());
+  const Scene scene = make_scene("dfpbf", GetParam());
   const int n = 9;
   const double s = scene.lattice_spacing();
   InitialState st = fluid_only(lattice(n, n, n, s));
@@ -382,7 +382,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ReferenceDivergence,
 // Boundary volumes
 
 TEST(ReferenceBoundary, FlatLayerVolumesEqualInsideLargerAtEdges) {
-  Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene scene = make_scene("dfpbf", KernelKind::cubic);
   scene.boundary_volume_calibrated = false;  // plain Akinci et al. 2012: V_b = 1 / sum_k W_bk
   scene.boundary_volume_scale = 1.0;
   const int n = 41;
@@ -448,7 +448,7 @@ double bottom_middle_density(const Scene& scene) {
 
 TEST(ReferenceBoundary, CalibratedWallGivesRestDensityPlainAkinciCompresses) {
   for (KernelKind k : {KernelKind::cubic, KernelKind::poly6_spiky}) {
-    Scene scene = make_scene(Method::dfpbf, k);
+    Scene scene = make_scene("dfpbf", k);
     scene.boundary_spacing = 1.0;  // b = r
     ASSERT_TRUE(scene.boundary_volume_calibrated);  // the default
     const double rho = bottom_middle_density(scene);
@@ -456,7 +456,7 @@ TEST(ReferenceBoundary, CalibratedWallGivesRestDensityPlainAkinciCompresses) {
     // The calibration is exact for this configuration, not just close.
     EXPECT_NEAR(rho, 1.0, 1e-9) << kind_name(k);
   }
-  Scene plain = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene plain = make_scene("dfpbf", KernelKind::cubic);
   plain.boundary_spacing = 1.0;
   plain.boundary_volume_calibrated = false;
   plain.boundary_volume_scale = 1.0;
@@ -465,7 +465,7 @@ TEST(ReferenceBoundary, CalibratedWallGivesRestDensityPlainAkinciCompresses) {
 
 // The same with a coarser wall, b = 2r (the calibration depends on b).
 TEST(ReferenceBoundary, CalibratedCoarseWallGivesRestDensity) {
-  Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene scene = make_scene("dfpbf", KernelKind::cubic);
   scene.boundary_spacing = 2.0;
   EXPECT_NEAR(bottom_middle_density(scene), 1.0, 1e-3);
 }
@@ -476,7 +476,7 @@ TEST(ReferenceBoundary, CalibratedCoarseWallGivesRestDensity) {
 // loose tolerance -- the exact check is the rest density above.
 TEST(ReferenceBoundary, CalibratedScaleInRange) {
   for (double spacing : {1.0, 2.0}) {
-    Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+    Scene scene = make_scene("dfpbf", KernelKind::cubic);
     scene.boundary_spacing = spacing;
     const ReferenceSolver ref(scene, InitialState{});
     const double gamma = ref.boundary_volume_scale();
@@ -491,7 +491,7 @@ TEST(ReferenceBoundary, CalibratedScaleInRange) {
 // Not calibrated: gamma is the scene's number and multiplies every V_b exactly; the calibrated
 // volumes are the plain ones times the calibrated gamma.
 TEST(ReferenceBoundary, ScaleMultipliesEveryVolume) {
-  Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene scene = make_scene("dfpbf", KernelKind::cubic);
   scene.container.min = glm::dvec3(0.0);
   scene.container.max = glm::dvec3(0.6, 0.4, 0.5);
   InitialState st;
@@ -522,7 +522,7 @@ TEST(ReferenceBoundary, ScaleMultipliesEveryVolume) {
 // Viscosity
 
 TEST(ReferenceViscosity, UniformFlowUnchangedShearSmoothed) {
-  Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene scene = make_scene("dfpbf", KernelKind::cubic);
   scene.solver.viscosity = 0.01;
   const int n = 8;
   const double s = scene.lattice_spacing();
@@ -563,7 +563,7 @@ TEST(ReferenceViscosity, UniformFlowUnchangedShearSmoothed) {
     EXPECT_EQ(still.velocities()[i], st.fluid_velocities[i]);
 }
 
-Scene small_tank(Method m) {
+Scene small_tank(std::string m) {
   Scene scene = make_scene(m, KernelKind::cubic);
   scene.container.min = glm::dvec3(0.0);
   scene.container.max = glm::dvec3(0.6, 0.4, 0.5);
@@ -584,7 +584,7 @@ InitialState small_tank_state(const Scene& scene) {
 // The stop criteria are the means of the positive parts (steps 4.4 and 8.3), with dt in err^v.
 
 TEST(ReferenceErrors, MeansOfPositiveParts) {
-  const Scene scene = small_tank(Method::rdfpbf);
+  const Scene scene = small_tank("rdfpbf");
   InitialState st = small_tank_state(scene);
   const glm::dvec3 c(0.15, 0.2, 0.2);
   for (std::size_t i = 0; i < st.fluid_positions.size(); ++i)
@@ -627,7 +627,7 @@ TEST(ReferenceErrors, MeansOfPositiveParts) {
 // A lone particle has no neighbours: no correction, so one step is exactly the symplectic
 // Euler of gravity (steps 1, 5, 9).
 TEST(ReferenceStep, LoneParticleFallsFreely) {
-  for (Method m : {Method::pbf, Method::rdfpbf}) {
+  for (std::string m : {"pbf", "rdfpbf"}) {
     const Scene scene = make_scene(m, KernelKind::cubic);
     InitialState st = fluid_only({glm::dvec3(0.1, 0.2, 0.3)});
     st.fluid_velocities[0] = glm::dvec3(0.5, 0.0, 0.0);
@@ -648,7 +648,7 @@ TEST(ReferenceStep, LoneParticleFallsFreely) {
 }
 
 TEST(ReferenceStep, DamBreakStepsReportConsistently) {
-  for (Method m : {Method::dfpbf, Method::rdfpbf}) {
+  for (std::string m : {"dfpbf", "rdfpbf"}) {
     const Scene scene = small_tank(m);
     ReferenceSolver ref(scene, small_tank_state(scene));
     for (int k = 1; k <= 10; ++k) {
@@ -686,18 +686,18 @@ TEST(ReferenceStep, DamBreakStepsReportConsistently) {
 // epsilon of 1e-6 D0) on a block resting on the floor under gravity: no velocity solver, and every
 // step meets eta within a few dozen iterations with the largest density under 1.03 rho0.
 TEST(ReferenceStep, PbfReportsNoDivergenceAndMeetsEta) {
-  for (Method m : {Method::pbf, Method::rpbf}) {
+  for (std::string m : {"pbf", "rpbf"}) {
     Scene scene = small_tank(m);
-    scene.solver.epsilon = dfpbf::default_epsilon(m);
+    scene.solver.epsilon = dfpbf::builtin_methods().find(m)->defaults.epsilon;
     scene.solver.max_density_iterations = 100;
     ReferenceSolver ref(scene, small_tank_state(scene));
     for (int k = 1; k <= 20; ++k) {
       const auto rep = ref.step();
       EXPECT_EQ(rep.velocity_iterations, 0);
       EXPECT_TRUE(std::isnan(rep.divergence_error));
-      EXPECT_LE(rep.density_iterations, 40) << to_string(m) << " step " << k;
-      EXPECT_LE(rep.density_error, scene.solver.density_error) << to_string(m) << " step " << k;
-      EXPECT_LE(rep.density_max, 1.03) << to_string(m) << " step " << k;
+      EXPECT_LE(rep.density_iterations, 40) << m << " step " << k;
+      EXPECT_LE(rep.density_error, scene.solver.density_error) << m << " step " << k;
+      EXPECT_LE(rep.density_max, 1.03) << m << " step " << k;
     }
   }
 }
@@ -706,7 +706,7 @@ TEST(ReferenceStep, PbfReportsNoDivergenceAndMeetsEta) {
 // wall particles alone keep it from falling through (no particle below the floor or past a wall in
 // any step), and its centre of mass falls far less than free fall would in the same time.
 TEST(ReferenceStep, BoundaryHoldsTheFluid) {
-  Scene scene = small_tank(Method::rdfpbf);
+  Scene scene = small_tank("rdfpbf");
   scene.clamp_to_container = false;
   const InitialState st = small_tank_state(scene);
   ReferenceSolver ref(scene, st);
@@ -731,7 +731,7 @@ TEST(ReferenceStep, BoundaryHoldsTheFluid) {
 }
 
 TEST(ReferenceStep, CflTimeStep) {
-  Scene scene = make_scene(Method::dfpbf, KernelKind::cubic);
+  Scene scene = make_scene("dfpbf", KernelKind::cubic);
   scene.time.mode = dfpbf::TimeStepMode::cfl;
   scene.time.cfl_factor = 0.8;
   scene.time.dt = 0.005;
@@ -766,7 +766,7 @@ TEST(ReferenceStep, CflTimeStep) {
 }
 
 TEST(ReferenceStep, EscapeStopsTheRunNamingStepAndParticle) {
-  Scene scene = make_scene(Method::rdfpbf, KernelKind::cubic);
+  Scene scene = make_scene("rdfpbf", KernelKind::cubic);
   scene.container.min = glm::dvec3(0.0);
   scene.container.max = glm::dvec3(1.0);
   scene.gravity = glm::dvec3(0.0);
@@ -787,7 +787,7 @@ TEST(ReferenceStep, EscapeStopsTheRunNamingStepAndParticle) {
 }
 
 TEST(ReferenceStep, NonFiniteStateStopsTheRun) {
-  Scene scene = make_scene(Method::pbf, KernelKind::cubic);
+  Scene scene = make_scene("pbf", KernelKind::cubic);
   InitialState st = fluid_only({glm::dvec3(0.0), glm::dvec3(0.5), glm::dvec3(-0.5)});
   st.fluid_velocities[1] = glm::dvec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
   ReferenceSolver ref(scene, st);
@@ -806,7 +806,7 @@ TEST(ReferenceStep, NonFiniteStateStopsTheRun) {
 // of the order of the lattice cell s^3 (the kernel sum is a Riemann sum of its unit integral).
 TEST(ReferenceVolume, FluidVolumeNearLatticeCell) {
   for (KernelKind k : {KernelKind::cubic, KernelKind::poly6_spiky}) {
-    const Scene scene = make_scene(Method::dfpbf, k);
+    const Scene scene = make_scene("dfpbf", k);
     const ReferenceSolver ref(scene, InitialState{});
     const double cell = std::pow(scene.lattice_spacing(), 3);
     EXPECT_NEAR(ref.fluid_volume() / cell, 1.0, 0.05) << kind_name(k);

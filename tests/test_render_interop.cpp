@@ -46,7 +46,7 @@ TEST(RenderInterop, SharedBufferImageEqualsUploadedImage) {
   GPU_RENDERER_OR_SKIP(r, W, H);
   ASSERT_TRUE(r->on_cuda_device()) << r->device_note();
   // A small dam break, a few steps in, so that the particles move and have different speeds.
-  const Scene scene = test::box_scene({0.6, 0.3, 0.4}, {0, 0, 0}, {0.25, 0.3, 0.3}, 0.0125, Method::rdfpbf);
+  const Scene scene = test::box_scene({0.6, 0.3, 0.4}, {0, 0, 0}, {0.25, 0.3, 0.3}, 0.0125, "rdfpbf");
   const InitialState st = sample_scene(scene);
   Simulation sim(scene, make_cuda_backend(make_engine_config(scene), test::to_vec3s(st.fluid_positions),
                                           test::to_vec3s(st.fluid_velocities), test::to_vec3s(st.boundary_positions), 0));

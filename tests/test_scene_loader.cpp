@@ -3,6 +3,8 @@
 // give the particle counts the docs and the paper state.
 #include "scene/sampling.h"
 #include "scene/scene.h"
+#include "engine/method_registry.h"
+#include "reference/reference_methods.h"
 #include "scene/scene_loader.h"
 #include "scene_test_support.h"
 
@@ -62,38 +64,42 @@ void expect_json_error(const json& j, const std::vector<std::string>& parts,
 }
 
 TEST(SceneEnums, NamesAndProperties) {
-  using dfpbf::Method;
-  EXPECT_STREQ(dfpbf::to_string(Method::pbf), "pbf");
-  EXPECT_STREQ(dfpbf::to_string(Method::rpbf), "rpbf");
-  EXPECT_STREQ(dfpbf::to_string(Method::dfpbf), "dfpbf");
-  EXPECT_STREQ(dfpbf::to_string(Method::rdfpbf), "rdfpbf");
   EXPECT_STREQ(dfpbf::to_string(dfpbf::KernelKind::cubic), "cubic");
   EXPECT_STREQ(dfpbf::to_string(dfpbf::KernelKind::poly6_spiky), "poly6_spiky");
   EXPECT_STREQ(dfpbf::to_string(dfpbf::TimeStepMode::fixed), "fixed");
   EXPECT_STREQ(dfpbf::to_string(dfpbf::TimeStepMode::cfl), "cfl");
-  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::pbf));
-  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::rpbf));
-  EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::dfpbf));
-  EXPECT_TRUE(dfpbf::uses_divergence_solver(Method::rdfpbf));
-  EXPECT_STREQ(dfpbf::to_string(Method::pbf_equality), "pbf_equality");
-  EXPECT_FALSE(dfpbf::uses_divergence_solver(Method::pbf_equality));
-  // PBF as the field runs it clamps its constraint at zero; only pbf_equality keeps Macklin &
-  // Mueller's equality form. The whole PBF family recomputes alpha every iteration.
-  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::pbf));
-  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::rpbf));
-  EXPECT_TRUE(dfpbf::uses_equality_constraint(Method::pbf_equality));
-  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::dfpbf));
-  EXPECT_FALSE(dfpbf::uses_equality_constraint(Method::rdfpbf));
-  for (Method m : {Method::pbf, Method::rpbf, Method::pbf_equality}) EXPECT_TRUE(dfpbf::recomputes_alpha(m));
-  for (Method m : {Method::dfpbf, Method::rdfpbf}) EXPECT_FALSE(dfpbf::recomputes_alpha(m));
-  EXPECT_EQ(dfpbf::default_epsilon(Method::pbf), 1e-6);
-  EXPECT_EQ(dfpbf::default_epsilon(Method::pbf_equality), 0.5);
-  EXPECT_EQ(dfpbf::default_epsilon(Method::rdfpbf), 0.01);
-  EXPECT_EQ(dfpbf::default_omega(Method::pbf_equality), 0.0);
-  EXPECT_EQ(dfpbf::default_omega(Method::pbf), 0.0);
-  EXPECT_EQ(dfpbf::default_omega(Method::dfpbf), 0.0);
-  EXPECT_EQ(dfpbf::default_omega(Method::rpbf), 0.1);
-  EXPECT_EQ(dfpbf::default_omega(Method::rdfpbf), 0.1);
+}
+
+// The registry's defaults and solvers are the paper's (Table 2: the "r" methods relaxed with
+// 0.1) and docs/physics.md's epsilon; the reference has a counterpart of every method with the
+// same solvers.
+TEST(MethodRegistry, DefaultsAndSolvers) {
+  const dfpbf::MethodRegistry& m = dfpbf::builtin_methods();
+  EXPECT_EQ(m.names(), (std::vector<std::string>{"pbf", "rpbf", "dfpbf", "rdfpbf", "pbf_equality"}));
+  const auto omega = [&](const char* n) { return m.find(n)->defaults.omega; };
+  const auto epsilon = [&](const char* n) { return m.find(n)->defaults.epsilon; };
+  EXPECT_EQ(epsilon("pbf"), 1e-6);
+  EXPECT_EQ(epsilon("rpbf"), 1e-6);
+  EXPECT_EQ(epsilon("pbf_equality"), 0.5);
+  EXPECT_EQ(epsilon("dfpbf"), 0.01);
+  EXPECT_EQ(epsilon("rdfpbf"), 0.01);
+  EXPECT_EQ(omega("pbf_equality"), 0.0);
+  EXPECT_EQ(omega("pbf"), 0.0);
+  EXPECT_EQ(omega("dfpbf"), 0.0);
+  EXPECT_EQ(omega("rpbf"), 0.1);
+  EXPECT_EQ(omega("rdfpbf"), 0.1);
+  EXPECT_EQ(m.find("nope"), nullptr);
+  for (const dfpbf::MethodEntry& e : m.entries()) {
+    SCOPED_TRACE(e.name);
+    const auto& r = dfpbf::reference::reference_method(e.name);
+    EXPECT_EQ(e.velocity_solver, r.velocity_solver);
+    EXPECT_EQ(r.equality, e.name == "pbf_equality");
+    EXPECT_EQ(r.alpha_every_iteration, !e.velocity_solver);
+    EXPECT_FALSE(e.summary.empty());
+  }
+  EXPECT_THROW(dfpbf::reference::reference_method("nope"), std::invalid_argument);
+  dfpbf::MethodRegistry copy = m;
+  EXPECT_THROW(copy.add(m.entries()[0]), std::invalid_argument);
 }
 
 TEST(SceneLoader, ReadsEveryKey) {
@@ -125,7 +131,7 @@ TEST(SceneLoader, ReadsEveryKey) {
   ASSERT_EQ(s.fluid_blocks.size(), 1u);
   EXPECT_EQ(s.fluid_blocks[0].box.max, glm::dvec3(0.5, 0.5, 0.5));
   EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(1, 2, 3));
-  EXPECT_EQ(s.solver.method, dfpbf::Method::pbf);
+  EXPECT_EQ(s.solver.method, "pbf");
   EXPECT_EQ(s.solver.omega, 0.3);
   EXPECT_EQ(s.solver.density_error, 1e-4);
   EXPECT_EQ(s.solver.divergence_error, 1e-3);
@@ -562,7 +568,7 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
     EXPECT_EQ(st.fluid_velocities.size(), fluid.at(stem));
     EXPECT_EQ(st.boundary_positions.size(), boundary.at(stem));
     // The settings every shipped scene shares (docs/scenes.md).
-    EXPECT_EQ(s.solver.method, dfpbf::Method::rdfpbf);
+    EXPECT_EQ(s.solver.method, "rdfpbf");
     EXPECT_EQ(s.solver.omega, 0.1);
     EXPECT_EQ(s.time.mode, dfpbf::TimeStepMode::fixed);
     EXPECT_EQ(s.time.dt, 0.005);

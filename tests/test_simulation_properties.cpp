@@ -18,7 +18,7 @@ using namespace dfpbf;
 namespace {
 
 // A classic dam break against the x = 0 wall: about 2k particles.
-Scene small_dam_break(Method method) {
+Scene small_dam_break(std::string method) {
   Scene s = test::box_scene({1.2, 0.3, 0.8}, {0.0, 0.0, 0.0}, {0.45, 0.3, 0.5}, 0.015, method);
   s.solver.viscosity = 1e-4;
   return s;
@@ -76,7 +76,7 @@ double expect_column_stays_at_rest(double warm_start) {
   // speed stays at a few cm/s, against the 0.05 m/s that gravity adds in every step), the
   // column does not sink or rise, no particle travels farther than three radii, and every step
   // meets the density error eta.
-  Scene s = test::box_scene({0.5, 0.5, 0.7}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.4}, 0.025, Method::rdfpbf);
+  Scene s = test::box_scene({0.5, 0.5, 0.7}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.4}, 0.025, "rdfpbf");
   s.solver.viscosity = 2e-2;
   Simulation settle = test::make_simulation(s);
   run_steps(settle, 300);
@@ -128,7 +128,7 @@ class DamBreak : public ::testing::TestWithParam<double> {};  // the warm start
 // crosses the lid of this scene at step 103 and the x wall at step 67 (warm start): there the
 // clamp does the work (docs/physics.md, "A step that cannot explode").
 TEST_P(DamBreak, StaysInsideTheClosedBoxAndMeetsEta) {
-  Scene s = small_dam_break(Method::rdfpbf);
+  Scene s = small_dam_break("rdfpbf");
   s.solver.warm_start = GetParam();
   s.clamp_to_container = false;
   s.time.max_courant = 0.4;
@@ -156,15 +156,15 @@ INSTANTIATE_TEST_SUITE_P(EngineSimulation, DamBreak, ::testing::Values(0.0, 0.5)
                          [](const auto& info) { return info.param == 0.0 ? std::string("cold") : std::string("warm_started"); });
 
 TEST(EngineSimulation, DivergenceSolverLowersTheDivergenceError) {
-  const Scene s = small_dam_break(Method::dfpbf);
+  const Scene s = small_dam_break("dfpbf");
   Simulation sim = test::make_simulation(s);
   run_steps(sim, 60);  // the wave is running
   Backend& b = sim.backend();
   const float dt = 0.005f;
   b.predict(dt);
   ASSERT_FALSE(b.build_neighbourhoods().found);
-  b.compute_alpha();
-  for (int i = 0; i < 5; ++i) b.density_iteration(0.0f);
+  b.compute_alpha(test::alpha_epsilon_of(s));
+  for (int i = 0; i < 5; ++i) b.density_iteration(test::density_params_of(s, 0.0f));
   b.update_velocities(dt);
   const double first = b.velocity_iteration(dt, 0.0f);
   double last = first;
@@ -176,26 +176,26 @@ TEST(EngineSimulation, DivergenceSolverLowersTheDivergenceError) {
 // The solve loop of every backend (Backend::density_solve) under the stop rule of Algorithm A1:
 // the minimum and the maximum hold, and it stops at the first iteration whose error meets eta.
 TEST(EngineSimulation, SolveLoopHonoursTheStopRule) {
-  const Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  const Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(s, 7u);
   const float dt = 0.005f;
   auto fresh = [&] {
     auto b = test::make_cpu_backend(s, st);
     b->predict(dt);
     EXPECT_FALSE(b->build_neighbourhoods().found);
-    b->compute_alpha();
+    b->compute_alpha(test::alpha_epsilon_of(s));
     return b;
   };
-  EXPECT_EQ(fresh()->density_solve(0.1f, StopRule{0.0, 1, 3}).iterations, 3) << "the maximum";
-  EXPECT_EQ(fresh()->density_solve(0.1f, StopRule{1.0, 4, 60}).iterations, 4) << "the minimum";
+  EXPECT_EQ(fresh()->density_solve(test::density_params_of(s, 0.1f), StopRule{0.0, 1, 3}).iterations, 3) << "the maximum";
+  EXPECT_EQ(fresh()->density_solve(test::density_params_of(s, 0.1f), StopRule{1.0, 4, 60}).iterations, 4) << "the minimum";
   // Against the same iterations run one by one.
   auto solved = fresh();
-  const SolveResult r = solved->density_solve(0.1f, StopRule{1e-4, 1, 300});
+  const SolveResult r = solved->density_solve(test::density_params_of(s, 0.1f), StopRule{1e-4, 1, 300});
   ASSERT_LT(r.iterations, 300);
   EXPECT_LE(r.error, 1e-4);
   auto manual = fresh();
   std::vector<double> errors;
-  for (int k = 0; k < r.iterations; ++k) errors.push_back(manual->density_iteration(0.1f).error);
+  for (int k = 0; k < r.iterations; ++k) errors.push_back(manual->density_iteration(test::density_params_of(s, 0.1f)).error);
   EXPECT_EQ(errors.back(), r.error);
   for (int k = 0; k + 1 < r.iterations; ++k) EXPECT_GT(errors[static_cast<std::size_t>(k)], 1e-4) << "iteration " << k;
 }
@@ -204,7 +204,7 @@ TEST(EngineSimulation, SolveLoopHonoursTheStopRule) {
 // is longer than solver.max_correction radii, the report counts those it shortened, and without
 // the bound the same iteration moves particles farther.
 TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
-  Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  Scene s = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   s.clamp_to_container = false;  // so that every displacement is the correction's own
   const InitialState st = test::random_compressed_state(s, 11u);
   double longest[2] = {0.0, 0.0};
@@ -214,9 +214,9 @@ TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
     auto b = test::make_cpu_backend(s, st);
     b->predict(0.005f);
     ASSERT_FALSE(b->build_neighbourhoods().found);
-    b->compute_alpha();
+    b->compute_alpha(test::alpha_epsilon_of(s));
     const std::vector<Vec3> before = b->predicted_positions();
-    b->density_iteration(0.1f);
+    b->density_iteration(test::density_params_of(s, 0.1f));
     for (std::size_t i = 0; i < before.size(); ++i)
       longest[bounded] = std::max(longest[bounded], static_cast<double>(length(b->predicted_positions()[i] - before[i])));
     b->update_velocities(0.005f);
@@ -240,14 +240,14 @@ TEST(EngineSimulation, TrustRegionBoundsEveryCorrection) {
 // 200 steps), with the largest density under 1.03 rho0; Macklin & Mueller's equality form
 // (pbf_equality) does not meet eta there at all.
 TEST(EngineSimulation, PbfAndRpbfMeetEtaOnThePapersDamBreak) {
-  for (Method m : {Method::pbf, Method::rpbf}) {
-    Scene s = load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_19k.json", {{"solver.method", to_string(m)}});
+  for (std::string m : {"pbf", "rpbf"}) {
+    Scene s = load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_19k.json", {{"solver.method", m}});
     Simulation sim = test::make_simulation(s);
     for (int k = 0; k < 25; ++k) {
       const StepReport r = sim.step();
-      EXPECT_LE(r.density_error, s.solver.density_error) << to_string(m) << " step " << r.step;
-      EXPECT_LE(r.density_iterations, 30 * r.substeps) << to_string(m) << " step " << r.step;
-      EXPECT_LE(r.density_max, 1.03) << to_string(m) << " step " << r.step;
+      EXPECT_LE(r.density_error, s.solver.density_error) << m << " step " << r.step;
+      EXPECT_LE(r.density_iterations, 30 * r.substeps) << m << " step " << r.step;
+      EXPECT_LE(r.density_max, 1.03) << m << " step " << r.step;
     }
   }
   Scene eq = load_scene(DFPBF_SOURCE_DIR "/scenes/dam_break_19k.json", {{"solver.method", "pbf_equality"}});
@@ -258,7 +258,7 @@ TEST(EngineSimulation, PbfAndRpbfMeetEtaOnThePapersDamBreak) {
 }
 
 TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
-  Scene s = small_dam_break(Method::dfpbf);
+  Scene s = small_dam_break("dfpbf");
   s.solver.max_density_iterations = 1000;
   s.solver.density_error = 1e-5;  // 0.001 %, the tighter column of Table 1
   Simulation sim = test::make_simulation(s);
@@ -271,8 +271,8 @@ TEST(EngineSimulation, DensitySolverReachesEtaWhenGivenEnoughIterations) {
 
 TEST(EngineSimulation, RelaxedDfpbfNeedsFewerDensityIterationsThanDfpbf) {
   // Table 1's trend: the relaxation factor omega = 0.1 speeds up the density solver.
-  Simulation plain = test::make_simulation(small_dam_break(Method::dfpbf));
-  Simulation relaxed = test::make_simulation(small_dam_break(Method::rdfpbf));
+  Simulation plain = test::make_simulation(small_dam_break("dfpbf"));
+  Simulation relaxed = test::make_simulation(small_dam_break("rdfpbf"));
   const RunStats a = run_steps(plain, 200);
   const RunStats b = run_steps(relaxed, 200);
   RecordProperty("dfpbf_density_iterations", std::to_string(a.mean_density_iterations));
@@ -282,7 +282,7 @@ TEST(EngineSimulation, RelaxedDfpbfNeedsFewerDensityIterationsThanDfpbf) {
 }
 
 TEST(EngineSimulation, RunsRepeatBitForBitWhateverTheThreadCount) {
-  const Scene s = small_dam_break(Method::rdfpbf);
+  const Scene s = small_dam_break("rdfpbf");
   const int threads_before = omp_get_max_threads();
   std::vector<std::vector<Vec3>> results;
   std::vector<std::vector<StepReport>> reports;
@@ -307,7 +307,7 @@ TEST(EngineSimulation, RunsRepeatBitForBitWhateverTheThreadCount) {
 // With the container clamp off (it would stop the particle at the wall, below) and no sub-steps, a
 // particle that leaves the box is reported.
 TEST(EngineSimulation, EscapingParticleIsReportedWithStepAndId) {
-  Scene s = small_dam_break(Method::rdfpbf);
+  Scene s = small_dam_break("rdfpbf");
   s.clamp_to_container = false;
   s.time.max_courant = 0.0;
   InitialState st = sample_scene(s);
@@ -327,7 +327,7 @@ TEST(EngineSimulation, EscapingParticleIsReportedWithStepAndId) {
 // With the clamp on (the default) the same particle is kept one radius inside the wall already at
 // its prediction (docs/physics.md step 1), and the run goes on.
 TEST(EngineSimulation, ContainerClampStopsAFastParticleAtTheWall) {
-  const Scene s = small_dam_break(Method::rdfpbf);
+  const Scene s = small_dam_break("rdfpbf");
   InitialState st = sample_scene(s);
   st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);
   Simulation sim(s, test::make_cpu_backend(s, st));
@@ -341,7 +341,7 @@ TEST(EngineSimulation, ContainerClampStopsAFastParticleAtTheWall) {
 }
 
 TEST(EngineSimulation, NanIsReportedWithStepAndId) {
-  const Scene s = small_dam_break(Method::rdfpbf);
+  const Scene s = small_dam_break("rdfpbf");
   InitialState st = sample_scene(s);
   st.fluid_velocities[5] = glm::dvec3(std::nan(""), 0.0, 0.0);
   Simulation sim(s, test::make_cpu_backend(s, st));

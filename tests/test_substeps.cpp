@@ -22,7 +22,7 @@ struct Pair {
 };
 Pair lone_pair(double fast) {
   Pair p;
-  p.scene = test::box_scene({8.0, 8.0, 3.0}, {0.0, 0.0, 0.0}, {0.1, 0.1, 0.1}, 0.025, Method::rdfpbf);
+  p.scene = test::box_scene({8.0, 8.0, 3.0}, {0.0, 0.0, 0.0}, {0.1, 0.1, 0.1}, 0.025, "rdfpbf");
   p.scene.gravity = glm::dvec3(0.0);
   p.scene.solver.viscosity = 0.0;
   WindSettings& w = p.scene.wind;

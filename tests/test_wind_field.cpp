@@ -53,7 +53,7 @@ struct LoneParticle {
 };
 LoneParticle lone_particle(glm::dvec3 x, WindSettings wind) {
   LoneParticle p;
-  p.scene = test::box_scene({4.0, 3.0, 2.0}, {0.0, 0.0, 0.0}, {0.1, 0.1, 0.1}, 0.025, Method::rdfpbf);
+  p.scene = test::box_scene({4.0, 3.0, 2.0}, {0.0, 0.0, 0.0}, {0.1, 0.1, 0.1}, 0.025, "rdfpbf");
   p.scene.gravity = glm::dvec3(0.0);
   p.scene.wind = wind;
   p.state.fluid_positions = {x};
@@ -93,8 +93,8 @@ TEST(WindField, OneParticleAtRestGetsTheHandComputedKick) {
   auto eng = test::make_cpu_backend(p.scene, p.state);
   eng->predict(0.005f);
   ASSERT_FALSE(eng->build_neighbourhoods().found);
-  eng->compute_alpha();
-  eng->density_iteration(0.1f);
+  eng->compute_alpha(test::alpha_epsilon_of(p.scene));
+  eng->density_iteration(test::density_params_of(p.scene, 0.1f));
   EXPECT_NEAR(eng->densities()[0], ratio, 1e-6 * ratio);
   eng->update_velocities(0.005f);
   eng->apply_wind(make_wind_step(p.scene, 99u));
@@ -236,7 +236,7 @@ TEST(WindSchedule, EveryDrawHasItsOwnSeeds) {
 
 // A dam break against the x = 0 wall, about 1.4k particles, with the wind blowing along +x.
 Scene windy_dam_break() {
-  Scene s = test::box_scene({1.0, 0.3, 0.8}, {0.0, 0.0, 0.0}, {0.36, 0.3, 0.42}, 0.015, Method::rdfpbf);
+  Scene s = test::box_scene({1.0, 0.3, 0.8}, {0.0, 0.0, 0.0}, {0.36, 0.3, 0.42}, 0.015, "rdfpbf");
   s.solver.viscosity = 1e-4;
   s.wind = paper_wind({12.0, 0.0, 0.0});
   s.wind.noise_scale = 0.2;
@@ -285,7 +285,7 @@ TEST(WindRuns, WindOffIsBitIdenticalToNoWind) {
 TEST(WindRuns, MomentumAlongTheWindGrowsOnlyInsidePulseWindows) {
   // A floating block without gravity, far from every wall: the solvers' pair corrections conserve
   // momentum, so the mean velocity along the wind changes only where the wind blows.
-  Scene s = test::box_scene({1.2, 1.0, 1.0}, {0.35, 0.35, 0.35}, {0.65, 0.65, 0.65}, 0.02, Method::rdfpbf);
+  Scene s = test::box_scene({1.2, 1.0, 1.0}, {0.35, 0.35, 0.35}, {0.65, 0.65, 0.65}, 0.02, "rdfpbf");
   s.gravity = glm::dvec3(0.0);
   s.wind = paper_wind({10.0, 0.0, 0.0});
   s.wind.amplitude = 1.0;
@@ -349,14 +349,14 @@ TEST(WindRuns, StepsAndSecondsFormsGiveTheSameRun) {
 TEST(WindRuns, SurfaceOnlyWindSparesTheInterior) {
   // A resting block filling the floor of its box; after the density solve, only particles whose
   // density ratio is below the threshold (the top layer) get a kick.
-  Scene s = test::box_scene({0.4, 0.4, 0.6}, {0.0, 0.0, 0.0}, {0.4, 0.4, 0.3}, 0.025, Method::rdfpbf);
+  Scene s = test::box_scene({0.4, 0.4, 0.6}, {0.0, 0.0, 0.0}, {0.4, 0.4, 0.3}, 0.025, "rdfpbf");
   s.wind = paper_wind({-18.0, 0.0, -0.5});
   s.wind.acts_on = WindTarget::surface;
   auto eng = test::make_cpu_backend(s, sample_scene(s));
   eng->predict(0.005f);
   ASSERT_FALSE(eng->build_neighbourhoods().found);
-  eng->compute_alpha();
-  eng->density_iteration(0.1f);
+  eng->compute_alpha(test::alpha_epsilon_of(s));
+  eng->density_iteration(test::density_params_of(s, 0.1f));
   eng->update_velocities(0.005f);
   const std::vector<Vec3> before = eng->velocities();
   eng->apply_wind(make_wind_step(s, 7u));
@@ -379,7 +379,7 @@ TEST(WindRuns, SurfaceOnlyWindSparesTheInterior) {
 // The engine against the reference.
 
 TEST(WindVsReference, WindPhaseMatchesOnRandomInputs) {
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, 0.025, Method::rdfpbf);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   scene.wind = paper_wind({-15.0, 0.0, -8.0});
   scene.wind.noise_scale = 0.13;  // several noise cells across the box
   scene.wind.bottom = 0.1;        // some particles below the bottom
@@ -397,9 +397,9 @@ TEST(WindVsReference, WindPhaseMatchesOnRandomInputs) {
   ref.predicted_positions() = test::to_dvec3s(xp);
   ASSERT_FALSE(eng->build_neighbourhoods().found);
   ref.find_neighbours();
-  eng->compute_alpha();
+  eng->compute_alpha(test::alpha_epsilon_of(scene));
   ref.compute_alpha();
-  eng->density_iteration(0.1f);
+  eng->density_iteration(test::density_params_of(scene, 0.1f));
   ref.density_iteration();
   eng->update_velocities(dt);
   const auto& ids = eng->ids();

@@ -36,7 +36,7 @@ int bench_command(const BenchOptions& o) {
   const long steps = !time_steps ? 0 : sim.planned_steps() > 0 ? sim.planned_steps() : 50;
 
   std::printf("dfpbf bench: scene '%s', %zu fluid + %u boundary particles, method %s, backend %s\n",
-              scene.name.c_str(), initial.fluid_positions.size(), boundary_count, to_string(scene.solver.method),
+              scene.name.c_str(), initial.fluid_positions.size(), boundary_count, scene.solver.method.c_str(),
               backend_name.c_str());
   for (const std::string& line : prepared.sampling_notes) std::printf("  %s\n", line.c_str());
   std::printf("  %s\n", describe_wind(scene.wind).c_str());
@@ -134,7 +134,7 @@ int bench_command(const BenchOptions& o) {
     f << "scene,backend,method,fluid_particles,boundary_particles,steps,phase,median_ms,mean_ms,"
          "mean_density_iterations,mean_velocity_iterations\n";
     for (const Row& r : rows) {
-      f << scene.name << ',' << csv_backend << ',' << to_string(scene.solver.method) << ','
+      f << scene.name << ',' << csv_backend << ',' << scene.solver.method << ','
         << initial.fluid_positions.size() << ',' << boundary_count << ',' << steps << ',' << r.name << ','
         << r.median_ms << ',' << r.mean_ms << ',' << mean(density_it) << ',' << mean(velocity_it) << '\n';
     }

@@ -20,7 +20,7 @@ int compare_command(const CompareOptions& o) {
   const double tolerance = o.tolerance_radii * scene.particle_radius;
 
   std::printf("dfpbf compare: scene '%s', %zu fluid particles, method %s, engine %s vs double-precision reference\n",
-              scene.name.c_str(), initial.fluid_positions.size(), to_string(scene.solver.method), backend_name.c_str());
+              scene.name.c_str(), initial.fluid_positions.size(), scene.solver.method.c_str(), backend_name.c_str());
   for (const std::string& line : prepared.sampling_notes) std::printf("%s\n", line.c_str());
   std::printf("%s\n", describe_wind(scene.wind).c_str());
   std::printf("tolerance: largest position difference <= %g m (%g particle radii)\n", tolerance, o.tolerance_radii);

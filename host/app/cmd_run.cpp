@@ -145,7 +145,7 @@ int run_command(const RunOptions& o) {
   std::printf("dfpbf run: scene '%s' (%s)\n", scene.name.c_str(), scene.source_path.c_str());
   std::printf("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g), dt %s %g s\n",
               initial.fluid_positions.size(), boundary_count, scene.particle_radius,
-              to_string(scene.solver.method), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
+              scene.solver.method.c_str(), scene.solver.omega, to_string(scene.time.mode), scene.time.dt);
   for (const std::string& line : prepared.sampling_notes) std::printf("  %s\n", line.c_str());
   std::printf("  backend: %s\n  %s\n  output: %s\n  %s\n", backend_name.c_str(), prepared.backend_note.c_str(), dir.c_str(),
               frames_note.c_str());
@@ -238,7 +238,7 @@ int run_command(const RunOptions& o) {
       {"scene", scene.name},
       {"scene_file", scene.source_path},
       {"backend", backend_name},
-      {"method", to_string(scene.solver.method)},
+      {"method", scene.solver.method},
       {"omega", scene.solver.omega},
       {"fluid_particles", initial.fluid_positions.size()},
       {"boundary_particles", boundary_count},

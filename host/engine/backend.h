@@ -5,6 +5,7 @@
 
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
+#include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/sph_kernel.cuh"
 #include "cuda/physics/stop_rule.cuh"
 #include "cuda/physics/wind_field.cuh"
@@ -27,14 +28,19 @@ struct EngineConfig {
   Vec3 container_min, container_max;
   float domain_margin;      // fluid outside the container grown by this has escaped
   ContainerClamp clamp;     // collision response with the container walls (prediction included)
-  float epsilon;            // alpha denominator
-  bool inequality;          // the constraint clamped at zero (else pbf_equality's equality)
-  bool recompute_alpha;     // the PBF family recomputes the gradient denominator every iteration
-  // s_corr (PBF family only, else k = 0): k is Macklin's k times |alpha| of a particle inside the
-  // resting lattice, 1 / (D0 + epsilon), so that s_corr is in the units of lambda.
-  float scorr_k, scorr_n, scorr_dq;
   float max_correction;     // the density solver's trust region, m (correction_bound.cuh); 0: none
   float warm_start;         // theta: share of the last step's density multipliers carried over
+};
+
+// What a method's density solve asks of the backend (methods/step_phases.h builds it).
+struct DensityParams {
+  float omega;              // relaxation of eq. (13)
+  float epsilon;            // the alpha denominator's regulariser (eq. 11), absolute
+  bool inequality;          // the constraint clamped at zero (else pbf_equality's equality)
+  bool recompute_alpha;     // the PBF family recomputes the gradient denominator every iteration
+  // s_corr (the PBF family; k = 0 switches it off): k is Macklin's k times |alpha| of a particle
+  // inside the resting lattice, 1 / (D0 + epsilon), so that s_corr is in the units of lambda.
+  TensileCorrection scorr;
 };
 
 struct DensityIterationResult {
@@ -89,14 +95,14 @@ class Backend {
   // Step 2: sort into grid order and build the neighbour sets at x*. Returns a fault if a
   // particle lies outside the grid (it has escaped).
   virtual ParticleFault build_neighbourhoods() = 0;
-  // Step 3.
-  virtual void compute_alpha() = 0;
+  // Step 3, eq. (11) with the given epsilon.
+  virtual void compute_alpha(float epsilon) = 0;
   // Before step 4: carry theta times the last step's summed density multipliers into this step
   // and, when theta > 0, apply their correction once (docs/physics.md, warm start). With
   // theta = 0 it only clears the sums, and the solver is the paper's.
   virtual void start_density_solve(float omega) = 0;
   // Step 4, one iteration (4.1-4.6).
-  virtual DensityIterationResult density_iteration(float omega) = 0;
+  virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;
   // Step 5.
   virtual void update_velocities(float dt) = 0;
   // Step 6.
@@ -109,11 +115,11 @@ class Backend {
   // Steps 4 and 8 whole, under the stop rule. These loops call the one-iteration functions; a
   // backend may run them without waiting for each error (the CUDA backend decides on the device)
   // but must give the same iterations.
-  virtual SolveResult density_solve(float omega, const StopRule& rule) {
+  virtual SolveResult density_solve(const DensityParams& p, const StopRule& rule) {
     SolveResult r;
     DensityIterationResult d{0.0, 1.0};
     do {
-      d = density_iteration(omega);
+      d = density_iteration(p);
       ++r.iterations;
     } while (keep_iterating(rule, d.error, r.iterations, d.max_density - 1.0));
     r.error = d.error;

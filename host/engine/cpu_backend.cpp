@@ -134,10 +134,9 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   return fault;
 }
 
-void CpuBackend::compute_alpha() {
+void CpuBackend::compute_alpha(float eps) {
   const Neighbourhood nb = neighbourhood();
   const long n = static_cast<long>(xp_.size());
-  const float eps = config_.epsilon;
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) alpha_[static_cast<std::size_t>(i)] = alpha_factor(static_cast<uint32_t>(i), nb, eps);
 }
@@ -188,12 +187,12 @@ void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr,
   if (count > 0 && first < bound_first_) bound_first_ = first;
 }
 
-DensityIterationResult CpuBackend::density_iteration(float omega) {
+DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   const Neighbourhood nb = neighbourhood();
   const std::size_t n = xp_.size();
-  const bool inequality = config_.inequality;
-  const bool recompute_alpha = config_.recompute_alpha;
-  const float eps = config_.epsilon;
+  const bool inequality = p.inequality;
+  const bool recompute_alpha = p.recompute_alpha;
+  const float eps = p.epsilon;
   // Algorithm A1 lines 4-7: density, constraint and lambda, with the error in a fixed order.
   const SumMax s = ordered_sum_max(n, [&](std::size_t i) {
     const uint32_t u = static_cast<uint32_t>(i);
@@ -206,12 +205,7 @@ DensityIterationResult CpuBackend::density_iteration(float omega) {
     return SumMax{c > 0.0f ? c : 0.0, rho};
   });
   // Lines 8-11: all corrections from the same positions (Jacobi), then the relaxed update.
-  TensileCorrection scorr{0.0f, 1.0f, 0.0f};
-  if (config_.scorr_k > 0.0f) {
-    const float dq = config_.scorr_dq * config_.kernel.h;
-    scorr = TensileCorrection{config_.scorr_k, config_.scorr_n, 1.0f / config_.kernel.w(dq * dq)};
-  }
-  correct_positions(lambda_.data(), scorr, omega);
+  correct_positions(lambda_.data(), p.scorr, p.omega);
   return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
 }
 

@@ -24,9 +24,9 @@ class CpuBackend final : public Backend {
 
   void predict(float dt) override;
   ParticleFault build_neighbourhoods() override;
-  void compute_alpha() override;
+  void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
-  DensityIterationResult density_iteration(float omega) override;
+  DensityIterationResult density_iteration(const DensityParams& p) override;
   void update_velocities(float dt) override;
   void apply_viscosity(float dt, float nu) override;
   void apply_wind(const WindStep& wind) override;

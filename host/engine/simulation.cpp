@@ -33,14 +33,6 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.domain_margin = c.kernel.h;
   const Vec3 inset{c.particle_radius, c.particle_radius, c.particle_radius};
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
-  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
-  c.epsilon = static_cast<float>(scene.solver.epsilon) * d0;
-  c.inequality = !uses_equality_constraint(scene.solver.method);
-  c.recompute_alpha = recomputes_alpha(scene.solver.method);
-  // s_corr in the units of lambda (docs/physics.md step 4.5), for the PBF family only.
-  c.scorr_k = recomputes_alpha(scene.solver.method) ? static_cast<float>(scene.solver.scorr_k) / (d0 + c.epsilon) : 0.0f;
-  c.scorr_n = static_cast<float>(scene.solver.scorr_n);
-  c.scorr_dq = static_cast<float>(scene.solver.scorr_dq);
   c.warm_start = static_cast<float>(scene.solver.warm_start);
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   return c;
@@ -72,8 +64,21 @@ std::string describe_first_bound(const Simulation& sim) {
   return buf;
 }
 
-Simulation::Simulation(const Scene& scene, std::unique_ptr<Backend> backend)
-    : scene_(scene), backend_(std::move(backend)), wind_(scene) {
+namespace {
+std::unique_ptr<TimeStepMethod> make_method(const Scene& scene, const MethodRegistry& methods) {
+  const MethodEntry* entry = methods.find(scene.solver.method);
+  if (!entry) {
+    std::string known;
+    for (const std::string& n : methods.names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument(scene.source_path + ": solver.method: no method \"" + scene.solver.method +
+                                "\" (there are " + known + ")");
+  }
+  return entry->make(scene);
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, std::unique_ptr<Backend> backend, const MethodRegistry& methods)
+    : scene_(scene), backend_(std::move(backend)), method_(make_method(scene, methods)), wind_(scene) {
   velocity_max_ = backend_->max_speed();
 }
 
@@ -134,88 +139,25 @@ StepReport Simulation::step() {
   return r;
 }
 
-void Simulation::substep(double dt_double, const std::optional<WindStep>& wind, StepReport& r) {
-  const SolverSettings& s = scene_.solver;
-  const float omega = static_cast<float>(s.omega);
-  Backend& b = *backend_;
-  const float dt = static_cast<float>(dt_double);
+void Simulation::substep(double dt, const std::optional<WindStep>& wind, StepReport& r) {
+  // Delta v is A3's change per step of time.dt, scaled to this (sub-)step, so that the wind does
+  // the same per simulated second however the step is split (docs/physics.md step 7).
+  std::optional<WindStep> scaled = wind;
+  const double scale = dt / scene_.time.dt;
+  if (scaled && scale != 1.0) scaled->air_to_water = static_cast<float>(static_cast<double>(scaled->air_to_water) * scale);
+  SubstepContext c{*backend_, dt, scaled ? &*scaled : nullptr, r,
+                   [this](const ParticleFault& f, const char* where) { fail(f, where); }};
+  method_->substep(c);
 
-  // Algorithm A4 lines 1-3.
-  b.phase_begin(Phase::predict);
-  b.predict(dt);
-  b.phase_end(Phase::predict);
-
-  // Lines 4-5: neighbour sets at x*, fixed for the step.
-  b.phase_begin(Phase::grid);
-  const ParticleFault outside = b.build_neighbourhoods();
-  b.phase_end(Phase::grid);
-  if (outside.found) fail(outside, "left the domain (outside the container grown by two support radii)");
-
-  b.phase_begin(Phase::alpha);
-  b.compute_alpha();
-  b.phase_end(Phase::alpha);
-
-  // Line 6: the constant-density solver, Algorithm A1. The correction of the iteration whose
-  // measurement meets eta is still applied, as in the algorithm.
-  b.phase_begin(Phase::density);
-  b.start_density_solve(omega);
-  const SolveResult d =
-      b.density_solve(omega, StopRule{s.density_error, s.min_density_iterations, s.max_density_iterations,
-                                      s.max_density_error > 0.0 ? s.max_density_error : 1e300});
-  b.phase_end(Phase::density);
-  r.density_iterations += d.iterations;
-  r.density_error = d.error;
-  r.density_max = std::max(r.density_max, d.max_density);
-  r.density_capped = r.density_capped || (d.iterations >= s.max_density_iterations && d.error > s.density_error);
-
-  // Line 8.
-  b.phase_begin(Phase::velocity);
-  b.update_velocities(dt);
-  b.phase_end(Phase::velocity);
-
-  // Line 9.
-  b.phase_begin(Phase::viscosity);
-  if (s.viscosity > 0.0) b.apply_viscosity(dt, static_cast<float>(s.viscosity));
-  b.phase_end(Phase::viscosity);
-
-  // Line 10: the wind (Algorithm A3), inside its pulse windows only; a scene without wind never
-  // calls the backend here, so its run is the same as before the wind existed. Delta v is A3's
-  // change per step of time.dt, scaled to this (sub-)step, so that the wind does the same per
-  // simulated second however the step is split (docs/physics.md step 7).
-  b.phase_begin(Phase::wind);
-  if (wind) {
-    WindStep w = *wind;
-    const double scale = dt_double / scene_.time.dt;
-    if (scale != 1.0) w.air_to_water = static_cast<float>(static_cast<double>(w.air_to_water) * scale);
-    b.apply_wind(w);
-  }
-  b.phase_end(Phase::wind);
-
-  // Line 11: the divergence-free solver, Algorithm A2.
-  b.phase_begin(Phase::divergence);
-  if (uses_divergence_solver(s.method) && s.max_velocity_iterations > 0) {
-    const SolveResult v =
-        b.velocity_solve(dt, omega, StopRule{s.divergence_error, s.min_velocity_iterations, s.max_velocity_iterations});
-    r.velocity_iterations += v.iterations;
-    r.divergence_error = v.error;
-  }
-  b.phase_end(Phase::divergence);
-
-  b.phase_begin(Phase::finish);
-  const FinishResult f = b.finish_step();
-  b.phase_end(Phase::finish);
-  if (f.fault.found) fail(f.fault, "left the domain (outside the container grown by one support radius)");
   // The particle's details only for the first report, which the run logs.
-  const BoundReport bound = b.take_bound_report(first_bound_.count == 0);
+  const BoundReport bound = backend_->take_bound_report(first_bound_.count == 0);
   r.bounded_corrections += bound.count;
   if (bound.count > 0 && first_bound_.count == 0) {
     first_bound_ = bound;
     first_bound_step_ = step_ + 1;
   }
-
-  velocity_max_ = f.velocity_max;
-  r.velocity_max = f.velocity_max;
-  time_ += dt_double;
+  velocity_max_ = r.velocity_max;
+  time_ += dt;
   r.time = time_;
 }
 

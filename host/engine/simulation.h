@@ -3,6 +3,8 @@
 #pragma once
 
 #include "engine/backend.h"
+#include "engine/method_registry.h"
+#include "engine/time_step_method.h"
 #include "engine/step_report.h"
 #include "engine/wind_schedule.h"
 #include "scene/sampling.h"
@@ -24,7 +26,8 @@ EngineConfig make_engine_config(const Scene& scene);
 
 class Simulation {
  public:
-  Simulation(const Scene& scene, std::unique_ptr<Backend> backend);
+  // The scene's method comes from `methods`; throws std::invalid_argument when it is not there.
+  Simulation(const Scene& scene, std::unique_ptr<Backend> backend, const MethodRegistry& methods = builtin_methods());
 
   // One whole step; throws SimulationError on a NaN or an escaped particle.
   StepReport step();
@@ -51,6 +54,7 @@ class Simulation {
 
   Scene scene_;
   std::unique_ptr<Backend> backend_;
+  std::unique_ptr<TimeStepMethod> method_;
   WindSchedule wind_;
   double time_ = 0.0;
   long step_ = 0;

@@ -4,6 +4,8 @@
 // a mistake in one is not silently repeated in the other.
 #include "reference/reference_solver.h"
 
+#include "reference/reference_methods.h"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -340,8 +342,9 @@ void ReferenceSolver::start_density_solve() {
 // Step 4.1-4.6: one iteration of the constant-density solver (Algorithm A1 lines 4-12).
 double ReferenceSolver::density_iteration() {
   const std::size_t n = xp_.size();
-  const bool equality = uses_equality_constraint(scene_.solver.method);
-  const bool pbf_family = recomputes_alpha(scene_.solver.method);
+  const ReferenceMethod& method = reference_method(scene_.solver.method);
+  const bool equality = method.equality;
+  const bool pbf_family = method.alpha_every_iteration;
 
   // 4.1: rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib (eq. 5); C_i = rho_i/rho0 - 1
   // (eq. 7). rho_ keeps rho/rho0 for the viscosity of step 6.
@@ -609,7 +612,7 @@ void ReferenceSolver::substep(long step_number, const PulseCounter::Blow& blow, 
   if (blow.on) apply_wind(blow.seed, dt_ / scene_.time.dt);
 
   // 8. Divergence solver, DFPBF/rDFPBF only, same loop rule with eta_v.
-  if (uses_divergence_solver(sv.method)) {
+  if (reference_method(sv.method).velocity_solver) {
     int k = 0;
     double err = 0.0;
     do {

@@ -12,27 +12,13 @@
 
 namespace dfpbf {
 
-// pbf/rpbf: PBF as the field runs it (SPlisHSPlasH's TimeStepPBF): the density constraint
-// clamped at zero, C = max(rho/rho0 - 1, 0), its gradient denominator recomputed every
-// iteration, no velocity solver; rpbf with relaxation (paper Table 2). pbf_equality: Macklin &
-// Mueller 2013's equality constraint, kept as a named option. dfpbf/rdfpbf: the paper's
-// inequality constraints, alpha once a step, divergence-free velocity solver.
-enum class Method { pbf, rpbf, dfpbf, rdfpbf, pbf_equality };
-
 // cubic: the cubic spline for both W and grad W. poly6_spiky: Poly6 for W, Spiky for grad W.
 enum class KernelKind { cubic, poly6_spiky };
 
 enum class TimeStepMode { fixed, cfl };
 
-const char* to_string(Method m);
 const char* to_string(KernelKind k);
 const char* to_string(TimeStepMode m);
-bool uses_divergence_solver(Method m);  // dfpbf, rdfpbf
-bool uses_equality_constraint(Method m);  // pbf_equality
-bool recomputes_alpha(Method m);  // the PBF family: pbf, rpbf, pbf_equality
-double default_omega(Method m);  // 0.1 for rpbf/rdfpbf, else 0
-// In units of D0: 0.01 for dfpbf/rdfpbf, 1e-6 for pbf/rpbf, 0.5 for pbf_equality.
-double default_epsilon(Method m);
 
 struct Box {
   glm::dvec3 min{0.0};
@@ -45,7 +31,9 @@ struct FluidBlock {
 };
 
 struct SolverSettings {
-  Method method = Method::rdfpbf;
+  // The time-step method by name (host/engine/method_registry.cpp lists them with their
+  // defaults; the reference has a counterpart for each, host/reference/reference_methods.cpp).
+  std::string method = "rdfpbf";
   double omega = 0.1;               // relaxation factor of eq. (13) and (21)
   double density_error = 1e-4;      // eta: mean of max(rho/rho0 - 1, 0) over fluid particles
   double divergence_error = 1e-3;   // eta_v: dt * mean of max(C^v, 0)

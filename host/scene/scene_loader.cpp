@@ -4,6 +4,8 @@
 // expected, so a user fixes a scene in one pass instead of finding out mid-run.
 #include "scene/scene_loader.h"
 
+#include "engine/method_registry.h"
+
 #include "scene/sampling.h"
 #include "scene/precision_bounds.h"
 #include "scene/scene_size.h"
@@ -636,12 +638,15 @@ bool plain_name(const std::string& s) {
 
 void read_solver(Reader& rd, const json& s, SolverSettings& out) {
   const std::string p = "solver";
-  const auto method = rd.choice(s, p, "method", names_of({"pbf", "rpbf", "dfpbf", "rdfpbf", "pbf_equality"}));
-  if (method) out.method = static_cast<Method>(*method);
+  const std::vector<std::string> method_names = builtin_methods().names();
+  const auto method = rd.choice(s, p, "method", method_names);
+  if (method) out.method = method_names[static_cast<std::size_t>(*method)];
+  const auto default_omega = [](const std::string& m) { return builtin_methods().find(m)->defaults.omega; };
+  const auto default_epsilon = [](const std::string& m) { return builtin_methods().find(m)->defaults.epsilon; };
 
   // omega and epsilon: a number, or "default" for the method's own value, resolved here, after
   // the overrides, so that --set solver.method=dfpbf on a scene with "default" gives omega 0.
-  const auto number_or_default = [&](const char* key, const std::string& expect, double (*fallback)(Method),
+  const auto number_or_default = [&](const char* key, const std::string& expect, const auto& fallback,
                                      double& target) {
     const std::string path = p + "." + key;
     const json* w = Reader::member(s, key);
