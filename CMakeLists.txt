@@ -57,8 +57,15 @@ target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
 target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)
 
 # The independent double-precision reference.
-add_library(dfpbf_reference STATIC host/reference/reference_solver.cpp host/reference/reference_wind.cpp
-                                   host/reference/reference_methods.cpp)
+add_library(dfpbf_reference STATIC
+  host/reference/reference_solver.cpp
+  host/reference/reference_kernels.cpp
+  host/reference/reference_neighbours.cpp
+  host/reference/reference_setup.cpp
+  host/reference/reference_density.cpp
+  host/reference/reference_velocity.cpp
+  host/reference/reference_wind.cpp
+  host/reference/reference_methods.cpp)
 target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 
 # The engine: per-particle physics in cuda/ (inline __host__ __device__), the OpenMP backend
@@ -71,6 +78,7 @@ add_library(dfpbf_engine STATIC
   host/engine/wind_schedule.cpp
   host/engine/cuda_tuning.cpp
   host/engine/backend_factory.cpp
+  host/engine/boundary_set.cpp
   host/engine/method_registry.cpp
   host/engine/methods/step_phases.cpp
   host/engine/methods/pbf_method.cpp
@@ -81,8 +89,8 @@ if(DFPBF_HAVE_CUDA)
   # The CUDA backend is part of the engine library: it uses the engine's host-side grid set-up,
   # and the engine's factory creates it.
   target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
-                                    cuda/render_attributes.cu
-                                    cuda/wind_field.cu)
+                                    cuda/solve_control.cu cuda/render_attributes.cu
+                                    cuda/perlin_noise_device.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)
@@ -93,16 +101,28 @@ endif()
 
 # The scene reader: it takes method names and their defaults from the engine's registry.
 add_library(dfpbf_scene_loader STATIC
-  host/scene/scene_loader.cpp)
+  host/scene/scene_loader.cpp
+  host/scene/scene_keys.cpp
+  host/scene/scene_keys_wind_render.cpp
+  host/scene/scene_diagnostics.cpp
+  host/scene/scene_overrides.cpp
+  host/scene/scene_reader.cpp
+  host/scene/scene_sections.cpp
+  host/scene/scene_printer.cpp)
 target_link_libraries(dfpbf_scene_loader PUBLIC dfpbf_engine)
 
-# Output writers (metrics, VTK) and the command-line program.
+# Output writers (metrics, VTK), the run loop that drives them (host/app/run_loop.h: it steps a
+# Simulation, hence the engine), and the command-line program.
 add_library(dfpbf_io STATIC
   host/io/metrics_writer.cpp
   host/io/vtk_writer.cpp
   host/io/output_dir.cpp
-  host/io/frame_timings.cpp)
+  host/io/frame_timings.cpp
+  host/app/run_loop.cpp
+  host/app/run_observers.cpp
+  host/app/progress.cpp)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
+target_link_libraries(dfpbf_io PUBLIC dfpbf_engine)
 
 # The headless renderer (optional: DFPBF_RENDER, see render/CMakeLists.txt).
 add_subdirectory(render)
@@ -114,10 +134,10 @@ add_executable(dfpbf
   host/app/cmd_bench.cpp
   host/app/cmd_info.cpp
   host/app/comparison.cpp
-  host/app/progress.cpp
+  host/app/run_header.cpp
   host/app/video.cpp
   host/app/frame_output.cpp
-  host/app/bench_frame_path.cpp
+  host/app/frame_path.cpp
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_scene_loader dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})

@@ -5,32 +5,32 @@
 
 namespace dfpbf::render {
 
+namespace {
+
+// The axes of a Vec3 by index, for the per-axis arithmetic below.
+constexpr float Vec3::*kAxes[3] = {&Vec3::x, &Vec3::y, &Vec3::z};
+
+}  // namespace
+
 Camera default_camera(const RenderBox& box, float aspect) {
   Camera c;
-  float centre[3], radius2 = 0.0f;
-  for (int k = 0; k < 3; ++k) {
-    centre[k] = 0.5f * (box.min[k] + box.max[k]);
-    const float half = 0.5f * (box.max[k] - box.min[k]);
-    radius2 += half * half;
-  }
-  const float radius = std::max(std::sqrt(radius2), 1e-3f);
+  const Vec3 centre = 0.5f * (box.min + box.max);
+  const float radius = std::max(std::sqrt(length_squared(0.5f * (box.max - box.min))), 1e-3f);
   const float half_fov_y = 0.5f * c.fov_y_deg * 3.14159265f / 180.0f;
   const float half_fov_x = std::atan(std::tan(half_fov_y) * std::max(aspect, 1e-3f));
   const float half_fov = std::min(half_fov_y, half_fov_x);
   const float distance = radius / std::sin(half_fov) * 1.02f;
-  const float dir[3] = {-0.45f, -1.0f, 0.55f};  // from the box towards the eye
-  const float len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-  for (int k = 0; k < 3; ++k) {
-    c.target[k] = centre[k];
-    c.eye[k] = centre[k] + dir[k] / len * distance;
-  }
+  const Vec3 dir{-0.45f, -1.0f, 0.55f};  // from the box towards the eye
+  const float len = std::sqrt(length_squared(dir));
+  c.target = centre;
+  for (float Vec3::*k : kAxes) c.eye.*k = centre.*k + dir.*k / len * distance;
   c.up = {0, 0, 1};
   c.near_plane = std::max(distance - 2.0f * radius, 0.02f * distance);
   c.far_plane = distance + 2.0f * radius;
   return c;
 }
 
-Camera camera_looking_at(const Float3& eye, const Float3& target, const Float3& up, float fov_y_deg,
+Camera camera_looking_at(const Vec3& eye, const Vec3& target, const Vec3& up, float fov_y_deg,
                          const RenderBox& box) {
   Camera c;
   c.eye = eye;
@@ -38,11 +38,11 @@ Camera camera_looking_at(const Float3& eye, const Float3& target, const Float3& 
   c.up = up;
   c.fov_y_deg = fov_y_deg;
   float nearest2 = 0.0f, farthest2 = 0.0f;
-  for (int k = 0; k < 3; ++k) {
-    const float below = box.min[k] - eye[k], above = eye[k] - box.max[k];
+  for (float Vec3::*k : kAxes) {
+    const float below = box.min.*k - eye.*k, above = eye.*k - box.max.*k;
     const float outside = std::max({below, above, 0.0f});
     nearest2 += outside * outside;
-    const float far_k = std::max(std::abs(eye[k] - box.min[k]), std::abs(eye[k] - box.max[k]));
+    const float far_k = std::max(std::abs(eye.*k - box.min.*k), std::abs(eye.*k - box.max.*k));
     farthest2 += far_k * far_k;
   }
   c.far_plane = std::max(std::sqrt(farthest2) * 1.05f, 1e-2f);

@@ -147,6 +147,93 @@ std::vector<Candidate> candidate_displays(int cuda_device, std::string& why_no_m
   return out;
 }
 
+// A display with an OpenGL 4.5 core context current on it.
+struct OpenedDisplay {
+  EGLSurface surface = EGL_NO_SURFACE;
+  EGLContext context = EGL_NO_CONTEXT;
+  EGLint major = 0, minor = 0;  // EGL's version
+};
+
+// The OpenGL version and renderer that a context of the driver's own choosing gives ("4.1 ...
+// on ..."), or "" when there is none: what to say when 4.5 core is not to be had.
+std::string default_gl_version(EGLDisplay display, EGLConfig config) {
+  std::string version;
+  EGLContext any = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+  if (any != EGL_NO_CONTEXT && eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, any)) {
+    using GetString = const unsigned char* (*)(unsigned);
+    if (auto get = reinterpret_cast<GetString>(load_gl("glGetString"))) {
+      const unsigned char* v = get(0x1F02 /* GL_VERSION */);
+      const unsigned char* r = get(0x1F01 /* GL_RENDERER */);
+      version = std::string(v ? reinterpret_cast<const char*>(v) : "?") + " on " +
+                (r ? reinterpret_cast<const char*>(r) : "?");
+    }
+    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  }
+  if (any != EGL_NO_CONTEXT) eglDestroyContext(display, any);
+  return version;
+}
+
+// Initialises c's display and makes an OpenGL 4.5 core context current on it, with the GL
+// functions loaded. When it cannot, adds why to `why` (and to old_gl the older OpenGL the
+// driver gives, if it said), leaves the display terminated and returns false.
+bool open_display(const Candidate& c, OpenedDisplay& out, std::string& why, std::string& old_gl) {
+  if (!eglInitialize(c.display, &out.major, &out.minor)) {
+    why += "\n  " + c.platform + ": eglInitialize failed (" + egl_error_name(eglGetError()) + ")";
+    return false;
+  }
+  gladLoadEGL(c.display, load_egl);  // the display's extensions
+  auto fail = [&](const std::string& what) {
+    const EGLint e = eglGetError();
+    why += "\n  " + c.platform + ": " + what + (e == EGL_SUCCESS ? std::string() : " (" + egl_error_name(e) + ")");
+    eglTerminate(c.display);
+    return false;
+  };
+  if (!eglBindAPI(EGL_OPENGL_API)) return fail("no desktop OpenGL (eglBindAPI)");
+  const bool surfaceless = has_extension(eglQueryString(c.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context");
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surfaceless ? 0 : EGL_PBUFFER_BIT,
+                                   EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                   EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint configs = 0;
+  if (!eglChooseConfig(c.display, config_attribs, &config, 1, &configs) || configs < 1)
+    return fail("no OpenGL config");
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
+  EGLContext ctx = eglCreateContext(c.display, config, EGL_NO_CONTEXT, context_attribs);
+  if (ctx == EGL_NO_CONTEXT) {
+    const std::string older = default_gl_version(c.display, config);
+    if (!older.empty()) old_gl = older;
+    return fail("no OpenGL 4.5 core context" + (old_gl.empty() ? std::string() : ": the driver gives OpenGL " + old_gl));
+  }
+  EGLSurface surface = EGL_NO_SURFACE;
+  if (!surfaceless) {
+    const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
+    surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
+    if (surface == EGL_NO_SURFACE) {
+      eglDestroyContext(c.display, ctx);
+      return fail("no pbuffer surface");
+    }
+  }
+  if (!eglMakeCurrent(c.display, surface, surface, ctx)) {
+    if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
+    eglDestroyContext(c.display, ctx);
+    return fail("eglMakeCurrent failed");
+  }
+  const int gl = gladLoadGL(load_gl);
+  if (!gl || !GLAD_GL_VERSION_4_5) {
+    eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
+    eglDestroyContext(c.display, ctx);
+    return fail(gl ? "OpenGL version too old: " + std::to_string(GLAD_VERSION_MAJOR(gl)) + "." +
+                         std::to_string(GLAD_VERSION_MINOR(gl)) + ", 4.5 core needed"
+                   : "cannot load the OpenGL functions");
+  }
+  out.surface = surface;
+  out.context = ctx;
+  return true;
+}
+
 }  // namespace
 
 struct EglContext::State {
@@ -164,79 +251,12 @@ EglContext::EglContext(int cuda_device) : s_(std::make_unique<State>()) {
   std::string old_gl;  // a display that gives only an older OpenGL
   std::string why_no_match;
   for (const Candidate& c : candidate_displays(cuda_device, why_no_match)) {
-    EGLint major = 0, minor = 0;
-    if (!eglInitialize(c.display, &major, &minor)) {
-      why += "\n  " + c.platform + ": eglInitialize failed (" + egl_error_name(eglGetError()) + ")";
-      continue;
-    }
-    gladLoadEGL(c.display, load_egl);  // the display's extensions
-    auto fail = [&](const std::string& what) {
-      const EGLint e = eglGetError();
-      why += "\n  " + c.platform + ": " + what + (e == EGL_SUCCESS ? std::string() : " (" + egl_error_name(e) + ")");
-      eglTerminate(c.display);
-    };
-    if (!eglBindAPI(EGL_OPENGL_API)) { fail("no desktop OpenGL (eglBindAPI)"); continue; }
-    const bool surfaceless = has_extension(eglQueryString(c.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context");
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surfaceless ? 0 : EGL_PBUFFER_BIT,
-                                     EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                     EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
-    EGLConfig config = nullptr;
-    EGLint configs = 0;
-    if (!eglChooseConfig(c.display, config_attribs, &config, 1, &configs) || configs < 1) {
-      fail("no OpenGL config");
-      continue;
-    }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                      EGL_NONE};
-    EGLContext ctx = eglCreateContext(c.display, config, EGL_NO_CONTEXT, context_attribs);
-    if (ctx == EGL_NO_CONTEXT) {
-      // Say which version the driver does give, if any.
-      EGLContext any = eglCreateContext(c.display, config, EGL_NO_CONTEXT, nullptr);
-      if (any != EGL_NO_CONTEXT && eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, any)) {
-        using GetString = const unsigned char* (*)(unsigned);
-        if (auto get = reinterpret_cast<GetString>(load_gl("glGetString"))) {
-          const unsigned char* v = get(0x1F02 /* GL_VERSION */);
-          const unsigned char* r = get(0x1F01 /* GL_RENDERER */);
-          old_gl = std::string(v ? reinterpret_cast<const char*>(v) : "?") + " on " +
-                   (r ? reinterpret_cast<const char*>(r) : "?");
-        }
-        eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      }
-      if (any != EGL_NO_CONTEXT) eglDestroyContext(c.display, any);
-      fail("no OpenGL 4.5 core context" + (old_gl.empty() ? std::string() : ": the driver gives OpenGL " + old_gl));
-      continue;
-    }
-    EGLSurface surface = EGL_NO_SURFACE;
-    if (!surfaceless) {
-      const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
-      surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
-      if (surface == EGL_NO_SURFACE) {
-        eglDestroyContext(c.display, ctx);
-        fail("no pbuffer surface");
-        continue;
-      }
-    }
-    if (!eglMakeCurrent(c.display, surface, surface, ctx)) {
-      if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
-      eglDestroyContext(c.display, ctx);
-      fail("eglMakeCurrent failed");
-      continue;
-    }
-    const int gl = gladLoadGL(load_gl);
-    if (!gl || !GLAD_GL_VERSION_4_5) {
-      eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
-      eglDestroyContext(c.display, ctx);
-      fail(gl ? "OpenGL version too old: " + std::to_string(GLAD_VERSION_MAJOR(gl)) + "." +
-                    std::to_string(GLAD_VERSION_MINOR(gl)) + ", 4.5 core needed"
-              : "cannot load the OpenGL functions");
-      continue;
-    }
+    OpenedDisplay opened;
+    if (!open_display(c, opened, why, old_gl)) continue;
     s_->display = c.display;
-    s_->surface = surface;
-    s_->context = ctx;
-    platform_ = c.platform + ", EGL " + std::to_string(major) + "." + std::to_string(minor);
+    s_->surface = opened.surface;
+    s_->context = opened.context;
+    platform_ = c.platform + ", EGL " + std::to_string(opened.major) + "." + std::to_string(opened.minor);
     matched_cuda_ = cuda_device >= 0 && c.cuda_device == cuda_device;
     if (cuda_device < 0)
       device_note_ = c.platform + " (the first that gives OpenGL 4.5 core; no CUDA device to match)";

@@ -58,26 +58,18 @@ Camera FrameRenderer::camera_for(const RenderBox& container) const {
   return camera_ ? *camera_ : default_camera(container, static_cast<float>(width_) / static_cast<float>(height_));
 }
 
-void FrameRenderer::set_body_particles(const std::vector<Float3>& positions, float radius, Rgb colour) {
+void FrameRenderer::set_body_particles(const std::vector<Vec3>& positions, float radius, Rgb colour) {
   impl_->context.make_current();
   impl_->points.upload_bodies(positions);
   body_radius_ = radius;
   body_colour_ = colour;
 }
 
-void FrameRenderer::upload_particles(const std::vector<Float3>& positions, const std::vector<float>& speed) {
+void FrameRenderer::upload_particles(const std::vector<Vec3>& positions, const std::vector<float>& speed) {
   if (positions.size() != speed.size())
     throw RenderError("render: " + std::to_string(positions.size()) + " positions but " +
                       std::to_string(speed.size()) + " speeds");
-  constexpr int k = PointRenderer::kFloatsPerParticle;
-  packed_.resize(positions.size() * k);
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    float* p = packed_.data() + k * i;
-    p[0] = positions[i][0];
-    p[1] = positions[i][1];
-    p[2] = positions[i][2];
-    p[3] = speed[i];
-  }
+  PointRenderer::pack(positions, speed.data(), packed_);
   impl_->context.make_current();
 #if defined(DFPBF_RENDER_CUDA_SHARING)
   // A reallocation would leave a CUDA registration pointing at the old storage.
@@ -123,7 +115,7 @@ bool FrameRenderer::write_particles_from_cuda(std::size_t count,
 #endif
 }
 
-void FrameRenderer::render(const std::vector<Float3>& positions, const std::vector<float>& speed,
+void FrameRenderer::render(const std::vector<Vec3>& positions, const std::vector<float>& speed,
                            const RenderBox& container, float particle_radius, float speed_max) {
   draw(positions, speed, container, particle_radius, speed_max);
   read_back_now();
@@ -144,7 +136,7 @@ void FrameRenderer::read_back_now() {
     std::memcpy(top_down_.data() + row * y, bottom_up_.data() + row * (height_ - 1 - y), row);
 }
 
-void FrameRenderer::draw(const std::vector<Float3>& positions, const std::vector<float>& speed,
+void FrameRenderer::draw(const std::vector<Vec3>& positions, const std::vector<float>& speed,
                          const RenderBox& container, float particle_radius, float speed_max) {
   upload_particles(positions, speed);
   draw_buffered(positions.size(), container, particle_radius, speed_max);

@@ -50,7 +50,7 @@ class FrameRenderer {
 
   // Body particles (the container's boundary samples, rigid bodies as their particles): drawn
   // with every frame in one colour (kBodyColour unless given), radius in m; empty: none.
-  void set_body_particles(const std::vector<Float3>& positions, float radius, Rgb colour = kBodyColour);
+  void set_body_particles(const std::vector<Vec3>& positions, float radius, Rgb colour = kBodyColour);
 
   // Whether frames carry the overlay (render/overlay.h: the colour bar in m/s along the right
   // edge, the simulated time top left; default true), and the time it shows.
@@ -59,13 +59,13 @@ class FrameRenderer {
 
   // Draws one frame and reads it back; speed[i] is |v| of particle i, coloured through
   // speed_colour(speed, speed_min, speed_max).
-  void render(const std::vector<Float3>& positions, const std::vector<float>& speed, const RenderBox& container,
+  void render(const std::vector<Vec3>& positions, const std::vector<float>& speed, const RenderBox& container,
               float particle_radius, float speed_max);
   // The same for the particles already in the vertex buffer (the first `count`).
   void render_buffered(std::size_t count, const RenderBox& container, float particle_radius, float speed_max);
 
   // The vertex buffer: x, y, z, speed (4 floats) a particle.
-  void upload_particles(const std::vector<Float3>& positions, const std::vector<float>& speed);
+  void upload_particles(const std::vector<Vec3>& positions, const std::vector<float>& speed);
   // Maps the buffer (grown to `count` particles) for CUDA and calls write(device pointer to
   // count float4s), which returns whether it wrote them; unmaps. Returns false, the buffer
   // untouched, where CUDA cannot share it: a build without CUDA, a GL context on another GPU or
@@ -78,7 +78,7 @@ class FrameRenderer {
   // collect_read_back() copies the oldest started frame out (RGBA8, bottom row first; false
   // when none is pending), with that frame's GPU draw time in ms when asked (NaN: not timed).
   // pixels() is not touched by these.
-  void draw(const std::vector<Float3>& positions, const std::vector<float>& speed, const RenderBox& container,
+  void draw(const std::vector<Vec3>& positions, const std::vector<float>& speed, const RenderBox& container,
             float particle_radius, float speed_max);
   void draw_buffered(std::size_t count, const RenderBox& container, float particle_radius, float speed_max);
   static constexpr int kReadBackSlots = 2;

@@ -9,18 +9,32 @@ namespace dfpbf::render {
 
 namespace {
 
+// The GL entry points that query, log and delete one kind of object (shaders or programs,
+// whose entry points share their signatures).
+struct GlObjectCalls {
+  PFNGLGETSHADERIVPROC get_iv;
+  PFNGLGETSHADERINFOLOGPROC get_info_log;
+  PFNGLDELETESHADERPROC destroy;
+};
+
+// Throws RenderError (`failure` and the driver's log) when `status` of `object` is not set,
+// deleting the object first.
+void expect_status(GLuint object, GLenum status, const GlObjectCalls& calls, const std::string& failure) {
+  GLint ok = 0;
+  calls.get_iv(object, status, &ok);
+  if (ok) return;
+  char log[4096] = {0};
+  calls.get_info_log(object, sizeof log, nullptr, log);
+  calls.destroy(object);
+  throw RenderError(failure + ":\n" + log);
+}
+
 GLuint compile(const std::string& what, GLenum type, const char* source) {
   GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &source, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {0};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw RenderError("shader " + what + " does not compile:\n" + log);
-  }
+  expect_status(s, GL_COMPILE_STATUS, {glGetShaderiv, glGetShaderInfoLog, glDeleteShader},
+                "shader " + what + " does not compile");
   return s;
 }
 
@@ -36,21 +50,15 @@ GlProgram::GlProgram(const char* name, const char* vertex_source, const char* fr
     glDeleteShader(vs);
     throw;
   }
-  id_ = glCreateProgram();
-  glAttachShader(id_, vs);
-  glAttachShader(id_, fs);
-  glLinkProgram(id_);
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {0};
-    glGetProgramInfoLog(id_, sizeof log, nullptr, log);
-    glDeleteProgram(id_);
-    id_ = 0;
-    throw RenderError("shader program " + n + " does not link:\n" + log);
-  }
+  expect_status(program, GL_LINK_STATUS, {glGetProgramiv, glGetProgramInfoLog, glDeleteProgram},
+                "shader program " + n + " does not link");
+  id_ = program;
 }
 
 GlProgram::~GlProgram() {

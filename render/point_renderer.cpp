@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <string>
 
 namespace dfpbf::render {
@@ -63,6 +64,8 @@ GLuint make_point_vao(GLuint& vbo) {
   glEnableVertexAttribArray(0);
   return vao;
 }
+
+glm::vec3 to_glm(const Vec3& p) { return glm::vec3(p.x, p.y, p.z); }
 
 double query_ms(GLuint q) {
   GLuint64 ns = 0;
@@ -139,22 +142,18 @@ PointRenderer::PointRenderer(int width, int height) : width_(width), height_(hei
 
 PointRenderer::~PointRenderer() {
   if (!gl_) return;
-  Gl& g = *gl_;
+  const Gl& g = *gl_;
+  // Every GL object of the renderer, one delete call a kind.
+  static_assert(kReadBackSlots == 2, "the read-back buffers are listed by hand below");
+  const GLuint buffers[] = {g.particle_vbo, g.body_vbo, g.line_vbo, g.overlay_vbo, g.pbo[0], g.pbo[1]};
+  const GLuint vertex_arrays[] = {g.point_vao, g.body_vao, g.line_vao, g.overlay_vao};
+  const GLuint framebuffers[] = {g.msaa_fbo, g.resolve_fbo};
+  const GLuint renderbuffers[] = {g.msaa_colour, g.msaa_depth, g.resolve_colour};
   glDeleteQueries(kReadBackSlots, g.query);
-  glDeleteBuffers(1, &g.particle_vbo);
-  glDeleteBuffers(1, &g.body_vbo);
-  glDeleteVertexArrays(1, &g.body_vao);
-  glDeleteBuffers(1, &g.line_vbo);
-  glDeleteBuffers(1, &g.overlay_vbo);
-  glDeleteVertexArrays(1, &g.overlay_vao);
-  glDeleteBuffers(kReadBackSlots, g.pbo);
-  glDeleteVertexArrays(1, &g.point_vao);
-  glDeleteVertexArrays(1, &g.line_vao);
-  glDeleteFramebuffers(1, &g.msaa_fbo);
-  glDeleteFramebuffers(1, &g.resolve_fbo);
-  glDeleteRenderbuffers(1, &g.msaa_colour);
-  glDeleteRenderbuffers(1, &g.msaa_depth);
-  glDeleteRenderbuffers(1, &g.resolve_colour);
+  glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
+  glDeleteVertexArrays(static_cast<GLsizei>(std::size(vertex_arrays)), vertex_arrays);
+  glDeleteFramebuffers(static_cast<GLsizei>(std::size(framebuffers)), framebuffers);
+  glDeleteRenderbuffers(static_cast<GLsizei>(std::size(renderbuffers)), renderbuffers);
 }
 
 int PointRenderer::samples() const { return gl_->samples; }
@@ -185,11 +184,21 @@ void PointRenderer::upload_particles(const float* xyzs, std::size_t count) {
   check_gl("PointRenderer::upload_particles");
 }
 
-void PointRenderer::upload_bodies(const std::vector<Float3>& positions) {
+void PointRenderer::pack(const std::vector<Vec3>& positions, const float* speed, std::vector<float>& packed) {
+  packed.resize(positions.size() * kFloatsPerParticle);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    float* p = packed.data() + kFloatsPerParticle * i;
+    p[0] = positions[i].x;
+    p[1] = positions[i].y;
+    p[2] = positions[i].z;
+    p[3] = speed ? speed[i] : 0.0f;
+  }
+}
+
+void PointRenderer::upload_bodies(const std::vector<Vec3>& positions) {
   Gl& g = *gl_;
-  std::vector<float> packed(positions.size() * kFloatsPerParticle, 0.0f);
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    for (int k = 0; k < 3; ++k) packed[kFloatsPerParticle * i + k] = positions[i][k];
+  std::vector<float> packed;
+  pack(positions, nullptr, packed);
   glBindBuffer(GL_ARRAY_BUFFER, g.body_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.size() * sizeof(float)), packed.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
@@ -222,9 +231,7 @@ void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const
   if (particle_count > g.capacity)
     throw RenderError("render: " + std::to_string(particle_count) + " particles asked for, the vertex buffer holds " +
                       std::to_string(g.capacity));
-  g.view = glm::lookAt(glm::vec3(camera.eye[0], camera.eye[1], camera.eye[2]),
-                       glm::vec3(camera.target[0], camera.target[1], camera.target[2]),
-                       glm::vec3(camera.up[0], camera.up[1], camera.up[2]));
+  g.view = glm::lookAt(to_glm(camera.eye), to_glm(camera.target), to_glm(camera.up));
   g.proj = glm::perspective(glm::radians(camera.fov_y_deg), static_cast<float>(width_) / height_, camera.near_plane,
                             camera.far_plane);
   const glm::mat4& view = g.view;
@@ -254,10 +261,10 @@ void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const
   if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
 
   if (container) {
-    const Float3& a = container->min;
-    const Float3& b = container->max;
-    const float c[8][3] = {{a[0], a[1], a[2]}, {b[0], a[1], a[2]}, {b[0], b[1], a[2]}, {a[0], b[1], a[2]},
-                           {a[0], a[1], b[2]}, {b[0], a[1], b[2]}, {b[0], b[1], b[2]}, {a[0], b[1], b[2]}};
+    const Vec3& a = container->min;
+    const Vec3& b = container->max;
+    const float c[8][3] = {{a.x, a.y, a.z}, {b.x, a.y, a.z}, {b.x, b.y, a.z}, {a.x, b.y, a.z},
+                           {a.x, a.y, b.z}, {b.x, a.y, b.z}, {b.x, b.y, b.z}, {a.x, b.y, b.z}};
     const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                               {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
     float v[24][3];

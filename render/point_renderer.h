@@ -7,7 +7,6 @@
 #include "render/camera.h"
 #include "render/colour_map.h"
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -42,10 +41,13 @@ class PointRenderer {
   bool ensure_particle_capacity(std::size_t count);
   std::size_t particle_capacity() const;
   unsigned particle_buffer() const;  // its GL name
+  // Positions in the buffer's layout into `packed`, with speed[i] as the fourth float of
+  // particle i (0 when speed is null).
+  static void pack(const std::vector<Vec3>& positions, const float* speed, std::vector<float>& packed);
   // Copies count * kFloatsPerParticle floats from the host into the buffer (growing it).
   void upload_particles(const float* xyzs, std::size_t count);
   // The body particles (boundary samples, rigid bodies as particles); empty: none drawn.
-  void upload_bodies(const std::vector<Float3>& positions);
+  void upload_bodies(const std::vector<Vec3>& positions);
 
   // The first particle_count particles of the buffer and the bodies; the container as lines
   // unless null. The GPU time of the draw is measured (GL timer query) and comes back with the

@@ -13,3 +13,8 @@ if(DFPBF_HAVE_RENDER)
 endif()
 add_dependencies(dfpbf_tests dfpbf)
 gtest_discover_tests(dfpbf_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The code rules (tools/check-code-rules.py: include boundaries of cuda/ and the reference, file
+# and function lengths), and the checker's own test on a tree with one offence of each kind.
+add_test(NAME CodeRules COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check-code-rules.py ${PROJECT_SOURCE_DIR})
+add_test(NAME CodeRulesSelfTest COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check-code-rules.py --self-test)

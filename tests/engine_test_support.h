@@ -4,6 +4,7 @@
 
 #include "engine/cpu_backend.h"
 #include "engine/methods/step_phases.h"
+#include "engine/point_conversion.h"
 #include "engine/simulation.h"
 #include "reference/reference_methods.h"
 #include "scene/sampling.h"
@@ -32,12 +33,7 @@ inline Scene box_scene(glm::dvec3 box_max, glm::dvec3 block_min, glm::dvec3 bloc
   return s;
 }
 
-inline std::vector<Vec3> to_vec3s(const std::vector<glm::dvec3>& in) {
-  std::vector<Vec3> out(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i)
-    out[i] = Vec3{static_cast<float>(in[i].x), static_cast<float>(in[i].y), static_cast<float>(in[i].z)};
-  return out;
-}
+using dfpbf::to_vec3s;
 
 inline std::vector<glm::dvec3> to_dvec3s(const std::vector<Vec3>& in) {
   std::vector<glm::dvec3> out(in.size());

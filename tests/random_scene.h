@@ -66,6 +66,59 @@ inline std::size_t sampled_fluid(const Scene& s) {
   }
 }
 
+// Block k of a random scene: on each axis against a wall, spanning it, overlapping the block
+// before, or anywhere; thrown in a random direction a third of the time.
+inline FluidBlock random_block(SceneDice& d, const Scene& s, double side, double sp, int k) {
+  FluidBlock b;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = s.container.min[a], hi = s.container.max[a];
+    const double len = std::min(hi - lo, side * d.uniform(0.3, 1.2) + 2.0 * sp);
+    double start;
+    const int place = d.pick(10);
+    if (place < 3) {
+      start = lo;  // against the min wall
+    } else if (place < 5) {
+      start = hi - len;  // against the max wall
+    } else if (place < 6) {
+      b.box.min[a] = lo, b.box.max[a] = hi;  // spanning the axis
+      continue;
+    } else if (k > 0 && place < 8) {
+      // overlapping the block before on this axis
+      const Box& prev = s.fluid_blocks.back().box;
+      start = std::clamp(d.uniform(prev.min[a], prev.max[a]) - 0.5 * len, lo, hi - len);
+    } else {
+      start = d.uniform(lo, hi - len);
+    }
+    b.box.min[a] = start;
+    b.box.max[a] = std::min(start + len, hi);
+  }
+  if (d.chance(0.35)) {
+    // thrown: a random direction (rejection-sampled in the unit ball), up to 6 m/s
+    glm::dvec3 dir(0.0);
+    do dir = glm::dvec3(d.uniform(-1, 1), d.uniform(-1, 1), d.uniform(-1, 1));
+    while (glm::dot(dir, dir) > 1.0 || glm::dot(dir, dir) < 1e-4);
+    b.velocity = glm::normalize(dir) * d.uniform(0.5, 6.0);
+  }
+  return b;
+}
+
+// Too many particles: shrink the blocks about their min corners until the count fits; too few:
+// grow them (inside the box) while that adds particles.
+inline void fit_particle_count(Scene& s, const RandomSceneLimits& lim) {
+  for (int tries = 0; tries < 40 && sampled_fluid(s) > lim.max_particles; ++tries)
+    for (FluidBlock& b : s.fluid_blocks) b.box.max = b.box.min + 0.9 * (b.box.max - b.box.min);
+  for (int tries = 0; tries < 40; ++tries) {
+    const std::size_t n = sampled_fluid(s);
+    if (n >= lim.min_particles) break;
+    Scene grown = s;
+    for (FluidBlock& b : grown.fluid_blocks)
+      b.box.max = glm::min(b.box.min + 1.15 * (b.box.max - b.box.min), s.container.max);
+    const std::size_t m = sampled_fluid(grown);
+    if (m <= n || m > lim.max_particles) break;
+    s = grown;
+  }
+}
+
 inline Scene random_scene(unsigned seed, const RandomSceneLimits& lim = {}) {
   SceneDice d(seed);
   Scene s;
@@ -80,55 +133,9 @@ inline Scene random_scene(unsigned seed, const RandomSceneLimits& lim = {}) {
   glm::dvec3 extent;
   for (int a = 0; a < 3; ++a) extent[a] = side * d.uniform(0.8, 3.0) + 3.0 * sp;
   s.container = Box{origin, origin + extent};
-
   const int blocks = 1 + d.pick(3);
-  for (int k = 0; k < blocks; ++k) {
-    FluidBlock b;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = s.container.min[a], hi = s.container.max[a];
-      const double len = std::min(hi - lo, side * d.uniform(0.3, 1.2) + 2.0 * sp);
-      double start;
-      const int place = d.pick(10);
-      if (place < 3) {
-        start = lo;  // against the min wall
-      } else if (place < 5) {
-        start = hi - len;  // against the max wall
-      } else if (place < 6) {
-        b.box.min[a] = lo, b.box.max[a] = hi;  // spanning the axis
-        continue;
-      } else if (k > 0 && place < 8) {
-        // overlapping the block before on this axis
-        const Box& prev = s.fluid_blocks.back().box;
-        start = std::clamp(d.uniform(prev.min[a], prev.max[a]) - 0.5 * len, lo, hi - len);
-      } else {
-        start = d.uniform(lo, hi - len);
-      }
-      b.box.min[a] = start;
-      b.box.max[a] = std::min(start + len, hi);
-    }
-    if (d.chance(0.35)) {
-      // thrown: a random direction (rejection-sampled in the unit ball), up to 6 m/s
-      glm::dvec3 dir(0.0);
-      do dir = glm::dvec3(d.uniform(-1, 1), d.uniform(-1, 1), d.uniform(-1, 1));
-      while (glm::dot(dir, dir) > 1.0 || glm::dot(dir, dir) < 1e-4);
-      b.velocity = glm::normalize(dir) * d.uniform(0.5, 6.0);
-    }
-    s.fluid_blocks.push_back(b);
-  }
-  // Too many particles: shrink the blocks about their min corners until the count fits; too
-  // few: grow them (inside the box) while that adds particles.
-  for (int tries = 0; tries < 40 && sampled_fluid(s) > lim.max_particles; ++tries)
-    for (FluidBlock& b : s.fluid_blocks) b.box.max = b.box.min + 0.9 * (b.box.max - b.box.min);
-  for (int tries = 0; tries < 40; ++tries) {
-    const std::size_t n = sampled_fluid(s);
-    if (n >= lim.min_particles) break;
-    Scene grown = s;
-    for (FluidBlock& b : grown.fluid_blocks)
-      b.box.max = glm::min(b.box.min + 1.15 * (b.box.max - b.box.min), s.container.max);
-    const std::size_t m = sampled_fluid(grown);
-    if (m <= n || m > lim.max_particles) break;
-    s = grown;
-  }
+  for (int k = 0; k < blocks; ++k) s.fluid_blocks.push_back(random_block(d, s, side, sp, k));
+  fit_particle_count(s, lim);
 
   const std::string methods[] = {"rdfpbf", "rdfpbf", "dfpbf", "pbf", "rpbf"};
   s.solver.method = methods[d.pick(5)];

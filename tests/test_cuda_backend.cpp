@@ -2,13 +2,14 @@
 // is usable (the GPU machine, tools/gpu-check.sh) and report skipped everywhere else.
 #include "engine/backend_factory.h"
 #include "engine/device_query.h"
+#include "cuda_test_support.h"
 #include "engine_test_support.h"
 #include "reference/reference_solver.h"
 
 #if defined(DFPBF_HAVE_CUDA)
 #include "cuda/physics/perlin_noise.cuh"
 #include "engine/cuda_backend.h"
-#include "engine/wind_noise_device.h"
+#include "cuda/perlin_noise_device.h"
 #include "engine/wind_schedule.h"
 #endif
 
@@ -24,22 +25,6 @@ using namespace dfpbf;
 namespace {
 
 #if defined(DFPBF_HAVE_CUDA)
-bool gpu_usable(std::string* why) {
-  const GpuQuery q = query_gpus();
-  if (q.devices.empty()) *why = q.error;
-  return !q.devices.empty();
-}
-#define REQUIRE_GPU()                                              \
-  do {                                                             \
-    std::string why;                                               \
-    if (!gpu_usable(&why)) GTEST_SKIP() << "no usable GPU: " << why; \
-  } while (0)
-
-std::unique_ptr<Backend> make_gpu(const Scene& scene, const InitialState& st) {
-  return make_cuda_backend(make_engine_config(scene), test::to_vec3s(st.fluid_positions),
-                           test::to_vec3s(st.fluid_velocities), test::to_vec3s(st.boundary_positions), 0);
-}
-
 double max_rel(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double num = 0.0, den = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -99,7 +84,7 @@ TEST(Cuda, EveryPhaseMatchesTheCpuBackend) {
     SCOPED_TRACE("seed " + std::to_string(seed) + ", method " + method);
     const InitialState st = test::random_compressed_state(scene, seed);
     auto cpu = test::make_cpu_backend(scene, st);
-    auto gpu = make_gpu(scene, st);
+    auto gpu = test::make_gpu(scene, st);
     const float dt = 0.005f, omega = 0.1f;
     cpu->predict(dt);
     gpu->predict(dt);
@@ -175,8 +160,8 @@ TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
   for (const StopRule rule : {StopRule{1e-4, 1, 60}, StopRule{0.0, 1, 3}, StopRule{1.0, 4, 60}}) {
     SCOPED_TRACE("threshold " + std::to_string(rule.threshold) + ", min " + std::to_string(rule.min_iterations) +
                  ", max " + std::to_string(rule.max_iterations));
-    auto batched = make_gpu(scene, st);
-    auto stepwise = make_gpu(scene, st);
+    auto batched = test::make_gpu(scene, st);
+    auto stepwise = test::make_gpu(scene, st);
     SolveResult d[2], v[2];
     int k = 0;
     for (Backend* b : {batched.get(), stepwise.get()}) {
@@ -214,7 +199,7 @@ TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
   const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
-  auto gpu = make_gpu(scene, st);
+  auto gpu = test::make_gpu(scene, st);
   gpu->predict(0.0f);
   ASSERT_FALSE(gpu->build_neighbourhoods().found);
   std::vector<uint32_t> fo, fi, bo, bi;
@@ -245,7 +230,7 @@ TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {
   Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
   scene.solver.viscosity = 1e-3;
   const InitialState st = sample_scene(scene);
-  Simulation sim(scene, make_gpu(scene, st));
+  Simulation sim(scene, test::make_gpu(scene, st));
   reference::ReferenceSolver ref(scene, st);
   const double tolerance = 0.05 * scene.particle_radius;  // dfpbf compare's default
   for (int step = 0; step < 20; ++step) {
@@ -272,7 +257,7 @@ TEST(Cuda, WarmStartedStepsMatchTheCpuBackend) {
   scene.solver.min_density_iterations = scene.solver.max_density_iterations = 6;
   scene.solver.min_velocity_iterations = scene.solver.max_velocity_iterations = 2;
   const InitialState st = sample_scene(scene);
-  Simulation gpu(scene, make_gpu(scene, st));
+  Simulation gpu(scene, test::make_gpu(scene, st));
   Simulation cpu(scene, test::make_cpu_backend(scene, st));
   // 12 steps: the rounding differences of nvcc's fused multiply-adds grow as the wave runs, and
   // what is carried from step to step carries them along (measured on an H100: 7.9e-4 m, just
@@ -294,7 +279,7 @@ TEST(Cuda, RunsRepeatBitForBit) {
   const InitialState st = sample_scene(scene);
   State runs[2];
   for (State& r : runs) {
-    Simulation sim(scene, make_gpu(scene, st));
+    Simulation sim(scene, test::make_gpu(scene, st));
     for (int step = 0; step < 60; ++step) sim.step();
     r = state_of(sim.backend());
   }
@@ -310,7 +295,7 @@ TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
   scene.time.max_courant = 0.0;
   InitialState st = sample_scene(scene);
   st.fluid_velocities[17] = glm::dvec3(400.0, 0.0, 0.0);
-  Simulation sim(scene, make_gpu(scene, st));
+  Simulation sim(scene, test::make_gpu(scene, st));
   try {
     sim.step();
     FAIL() << "expected a SimulationError";
@@ -330,7 +315,7 @@ TEST(Cuda, TrustRegionActsLikeTheCpuBackend) {
   SCOPED_TRACE("seed " + std::to_string(seed));
   const InitialState st = test::random_compressed_state(scene, seed);
   auto cpu = test::make_cpu_backend(scene, st);
-  auto gpu = make_gpu(scene, st);
+  auto gpu = test::make_gpu(scene, st);
   for (Backend* b : {static_cast<Backend*>(cpu.get()), gpu.get()}) {
     b->predict(0.005f);
     ASSERT_FALSE(b->build_neighbourhoods().found);
@@ -394,7 +379,7 @@ TEST(Cuda, WindPhaseMatchesTheCpuBackend) {
   SCOPED_TRACE("seed " + std::to_string(seed));
   const InitialState st = test::random_compressed_state(scene, seed);
   auto cpu = test::make_cpu_backend(scene, st);
-  auto gpu = make_gpu(scene, st);
+  auto gpu = test::make_gpu(scene, st);
   cpu->predict(0.0f);  // x* = x exactly on both
   gpu->predict(0.0f);
   ASSERT_FALSE(cpu->build_neighbourhoods().found);
@@ -433,7 +418,7 @@ TEST(Cuda, WindyDamBreakStaysWithinCompareToleranceOfTheReference) {
   scene.wind.noise_scale = 0.2;
   scene.wind.pulse = WindPulse{WindPulseForm::seconds, 0.05, 0.02, 0, 0};
   const InitialState st = sample_scene(scene);
-  Simulation sim(scene, make_gpu(scene, st));
+  Simulation sim(scene, test::make_gpu(scene, st));
   reference::ReferenceSolver ref(scene, st);
   const double tolerance = 0.05 * scene.particle_radius;  // dfpbf compare's default
   int windy = 0;

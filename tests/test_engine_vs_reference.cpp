@@ -26,6 +26,7 @@ struct PhaseCase {
   KernelKind kernel;
   double scorr_k;
   const char* name;
+  bool moving_boundary = false;  // random boundary velocities before the velocity phases
 };
 
 double relative_error(const std::vector<double>& engine, const std::vector<double>& ref) {
@@ -65,10 +66,147 @@ std::vector<glm::dvec3> difference(const std::vector<glm::dvec3>& a, const std::
 
 class EnginePhasesVsReference : public ::testing::TestWithParam<PhaseCase> {};
 
+// The same neighbours particle by particle, but for pairs whose distance lies within rounding of
+// h: the engine decides in float, the reference in double, and random inputs put a pair there
+// now and then (seed 507561443 did: 46 against 45).
+void expect_same_neighbour_sets(const CpuBackend& eng, reference::ReferenceSolver& ref, const Scene& scene) {
+  const std::size_t n = eng.ids().size();
+  const auto& ids = eng.ids();
+  const double h2 = scene.support_radius() * scene.support_radius();
+  const auto ambiguous = [&](const glm::dvec3& a, const glm::dvec3& b) {
+    const glm::dvec3 d = a - b;
+    return std::abs(glm::dot(d, d) - h2) < 1e-5 * h2;
+  };
+  const auto& xr = ref.predicted_positions();
+  const auto& fo = eng.fluid_neighbour_offsets();
+  const auto& fi = eng.fluid_neighbour_indices();
+  const auto& bo = eng.boundary_neighbour_offsets();
+  for (std::size_t k = 0; k < n; ++k) {
+    const uint32_t id = ids[k];
+    std::vector<int> engine_set;
+    for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) engine_set.push_back(static_cast<int>(ids[fi[e]]));
+    std::vector<int> ref_set = ref.fluid_neighbours()[id];
+    std::sort(engine_set.begin(), engine_set.end());
+    std::sort(ref_set.begin(), ref_set.end());
+    std::vector<int> differ;
+    std::set_symmetric_difference(engine_set.begin(), engine_set.end(), ref_set.begin(), ref_set.end(),
+                                  std::back_inserter(differ));
+    for (int j : differ) ASSERT_TRUE(ambiguous(xr[id], xr[static_cast<std::size_t>(j)])) << "particles " << id << ", " << j;
+    // Boundary rows index the engine's own (sorted) boundary order: compare their lengths, up
+    // to the boundary particles within rounding of h.
+    int near_h = 0;
+    for (const glm::dvec3& b : ref.boundary_positions()) near_h += ambiguous(xr[id], b);
+    const long engine_count = static_cast<long>(bo[k + 1] - bo[k]);
+    const long ref_count = static_cast<long>(ref.boundary_neighbours()[id].size());
+    ASSERT_LE(std::abs(engine_count - ref_count), near_h) << "particle " << id;
+  }
+}
+
+// The reference's index of each of the engine's boundary particles (they are the same points).
+std::vector<int> reference_boundary_index(const CpuBackend& eng, const reference::ReferenceSolver& ref) {
+  std::map<std::tuple<double, double, double>, int> index;
+  const auto& rb = ref.boundary_positions();
+  for (std::size_t b = 0; b < rb.size(); ++b) index[{rb[b].x, rb[b].y, rb[b].z}] = static_cast<int>(b);
+  std::vector<int> out;
+  for (const Vec3& p : eng.boundary_positions()) {
+    const auto found = index.find({p.x, p.y, p.z});
+    out.push_back(found == index.end() ? -1 : found->second);
+  }
+  return out;
+}
+
+// From here on both use the engine's sets (in the reference's indices, sorted as its own): a pair
+// within rounding of h that only one of them has would count once the corrections move it closer
+// (seed 2413670114: one boundary pair, a density 1e-4 apart two iterations later).
+void give_reference_the_engine_sets(const CpuBackend& eng, reference::ReferenceSolver& ref) {
+  const std::size_t n = eng.ids().size();
+  const auto& ids = eng.ids();
+  const auto& fo = eng.fluid_neighbour_offsets();
+  const auto& fi = eng.fluid_neighbour_indices();
+  const auto& bo = eng.boundary_neighbour_offsets();
+  const auto& bi = eng.boundary_neighbour_indices();
+  const std::vector<int> boundary_index = reference_boundary_index(eng, ref);
+  std::vector<std::vector<int>> nf(n), nb(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const uint32_t id = ids[k];
+    for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) nf[id].push_back(static_cast<int>(ids[fi[e]]));
+    for (uint32_t e = bo[k]; e < bo[k + 1]; ++e) {
+      ASSERT_GE(boundary_index[bi[e]], 0) << "an engine boundary particle the reference does not have";
+      nb[id].push_back(boundary_index[bi[e]]);
+    }
+    std::sort(nf[id].begin(), nf[id].end());
+    std::sort(nb[id].begin(), nb[id].end());
+  }
+  ref.set_neighbours(std::move(nf), std::move(nb));
+}
+
+// Three density iterations: density, lambda, the position correction and the error.
+void expect_density_iterations_match(CpuBackend& eng, reference::ReferenceSolver& ref, const Scene& scene) {
+  const auto& ids = eng.ids();
+  for (int it = 0; it < 3; ++it) {
+    const std::vector<glm::dvec3> before = ref.predicted_positions();
+    const DensityIterationResult e = eng.density_iteration(test::density_params_of(scene, static_cast<float>(scene.solver.omega)));
+    const double err_ref = ref.density_iteration();
+    const auto rho = by_id(eng.densities(), ids, to_double);
+    EXPECT_LT(relative_error(rho, ref.densities()), 1e-5) << "density, iteration " << it;
+    EXPECT_LT(relative_error(by_id(eng.lambdas(), ids, to_double), ref.lambdas()), 2e-4) << "lambda, iteration " << it;
+    EXPECT_NEAR(e.error, err_ref, 1e-4 * std::abs(err_ref) + 1e-7) << "density error, iteration " << it;
+    const auto xe = by_id(eng.predicted_positions(), ids, to_dvec);
+    EXPECT_LT(relative_error(difference(xe, before), difference(ref.predicted_positions(), before)), 2e-3)
+        << "position correction, iteration " << it;
+    // Keep both on exactly the same positions for the next phase.
+    ref.predicted_positions() = by_id(eng.predicted_positions(), ids, to_dvec);
+  }
+}
+
+// The boundary moves (backend.h, BoundarySet): the same random velocity for each boundary
+// particle in both, so that the velocity solver's boundary term v_i - v_b is checked too.
+void give_both_boundary_velocities(CpuBackend& eng, reference::ReferenceSolver& ref, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  BoundarySet moved = eng.boundary();
+  const std::vector<int> index = reference_boundary_index(eng, ref);
+  ref.boundary_velocities().assign(ref.boundary_positions().size(), glm::dvec3(0.0));
+  for (std::size_t b = 0; b < moved.v.size(); ++b) {
+    moved.v[b] = Vec3{u(rng), u(rng), u(rng)};
+    ASSERT_GE(index[b], 0);
+    ref.boundary_velocities()[static_cast<std::size_t>(index[b])] = glm::dvec3(moved.v[b].x, moved.v[b].y, moved.v[b].z);
+  }
+  moved.moving = true;
+  eng.set_boundary(moved);
+}
+
+// Step 5, step 6 and three iterations of Algorithm A2.
+void expect_velocity_phases_match(CpuBackend& eng, reference::ReferenceSolver& ref, const Scene& scene, float dt) {
+  const auto& ids = eng.ids();
+  eng.update_velocities(dt);
+  ref.update_velocities();
+  EXPECT_LT(relative_error(by_id(eng.velocities(), ids, to_dvec), ref.velocities()), 1e-4) << "velocity update";
+  ref.velocities() = by_id(eng.velocities(), ids, to_dvec);
+
+  const std::vector<glm::dvec3> v_before = ref.velocities();
+  eng.apply_viscosity(dt, static_cast<float>(scene.solver.viscosity));
+  ref.apply_viscosity();
+  EXPECT_LT(relative_error(difference(by_id(eng.velocities(), ids, to_dvec), v_before),
+                           difference(ref.velocities(), v_before)), 1e-4) << "viscosity";
+  ref.velocities() = by_id(eng.velocities(), ids, to_dvec);
+
+  for (int it = 0; it < 3; ++it) {
+    const std::vector<glm::dvec3> before = ref.velocities();
+    const double e = eng.velocity_iteration(dt, static_cast<float>(scene.solver.omega));
+    const double err_ref = ref.velocity_iteration();
+    EXPECT_LT(relative_error(by_id(eng.divergences(), ids, to_double), ref.divergence()), 1e-4)
+        << "divergence, iteration " << it;
+    EXPECT_NEAR(e, err_ref, 1e-4 * std::abs(err_ref) + 1e-9) << "divergence error, iteration " << it;
+    EXPECT_LT(relative_error(difference(by_id(eng.velocities(), ids, to_dvec), before),
+                             difference(ref.velocities(), before)), 2e-3) << "velocity correction, iteration " << it;
+    ref.velocities() = by_id(eng.velocities(), ids, to_dvec);
+  }
+}
+
 TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   const PhaseCase pc = GetParam();
-  const double r = 0.025;
-  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, pc.method);
+  Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, 0.025, pc.method);
   scene.solver.kernel = pc.kernel;
   scene.solver.viscosity = 0.01;
   scene.solver.scorr_k = pc.scorr_k;
@@ -89,122 +227,30 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   ref.set_dt(dt);
   // x* = x + dt v, computed once in float and given to both.
   std::vector<Vec3> xp(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 x = eng->positions()[i], v = eng->velocities()[i];
-    xp[i] = x + dt * v;
-  }
+  for (std::size_t i = 0; i < n; ++i) xp[i] = eng->positions()[i] + dt * eng->velocities()[i];
   eng->predicted_positions() = xp;
   ref.predicted_positions() = test::to_dvec3s(xp);
 
   ASSERT_FALSE(eng->build_neighbourhoods().found);
   ref.find_neighbours();
-  const auto& ids = eng->ids();
-  {
-    // The same neighbours particle by particle, but for pairs whose distance lies within
-    // rounding of h: the engine decides in float, the reference in double, and random inputs
-    // put a pair there now and then (seed 507561443 did: 46 against 45).
-    const double h2 = scene.support_radius() * scene.support_radius();
-    const auto ambiguous = [&](const glm::dvec3& a, const glm::dvec3& b) {
-      const glm::dvec3 d = a - b;
-      return std::abs(glm::dot(d, d) - h2) < 1e-5 * h2;
-    };
-    const auto& xr = ref.predicted_positions();
-    const auto& fo = eng->fluid_neighbour_offsets();
-    const auto& fi = eng->fluid_neighbour_indices();
-    const auto& bo = eng->boundary_neighbour_offsets();
-    for (std::size_t k = 0; k < n; ++k) {
-      const uint32_t id = ids[k];
-      std::vector<int> engine_set;
-      for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) engine_set.push_back(static_cast<int>(ids[fi[e]]));
-      std::vector<int> ref_set = ref.fluid_neighbours()[id];
-      std::sort(engine_set.begin(), engine_set.end());
-      std::sort(ref_set.begin(), ref_set.end());
-      std::vector<int> differ;
-      std::set_symmetric_difference(engine_set.begin(), engine_set.end(), ref_set.begin(), ref_set.end(),
-                                    std::back_inserter(differ));
-      for (int j : differ) ASSERT_TRUE(ambiguous(xr[id], xr[static_cast<std::size_t>(j)])) << "particles " << id << ", " << j;
-      // Boundary rows index the engine's own (sorted) boundary order: compare their lengths, up
-      // to the boundary particles within rounding of h.
-      int near_h = 0;
-      for (const glm::dvec3& b : ref.boundary_positions()) near_h += ambiguous(xr[id], b);
-      const long engine_count = static_cast<long>(bo[k + 1] - bo[k]);
-      const long ref_count = static_cast<long>(ref.boundary_neighbours()[id].size());
-      ASSERT_LE(std::abs(engine_count - ref_count), near_h) << "particle " << id;
-    }
-    // From here on both use the engine's sets (in the reference's indices, sorted as its own): a
-    // pair within rounding of h that only one of them has would count once the corrections move
-    // it closer (seed 2413670114: one boundary pair, a density 1e-4 apart two iterations later).
-    std::map<std::tuple<double, double, double>, int> boundary_index;
-    const auto& rb = ref.boundary_positions();
-    for (std::size_t b = 0; b < rb.size(); ++b) boundary_index[{rb[b].x, rb[b].y, rb[b].z}] = static_cast<int>(b);
-    const auto& ebx = eng->boundary_positions();
-    const auto& bi = eng->boundary_neighbour_indices();
-    std::vector<std::vector<int>> nf(n), nb(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const uint32_t id = ids[k];
-      for (uint32_t e = fo[k]; e < fo[k + 1]; ++e) nf[id].push_back(static_cast<int>(ids[fi[e]]));
-      for (uint32_t e = bo[k]; e < bo[k + 1]; ++e) {
-        const Vec3 p = ebx[bi[e]];
-        const auto found = boundary_index.find({p.x, p.y, p.z});
-        ASSERT_NE(found, boundary_index.end()) << "an engine boundary particle the reference does not have";
-        nb[id].push_back(found->second);
-      }
-      std::sort(nf[id].begin(), nf[id].end());
-      std::sort(nb[id].begin(), nb[id].end());
-    }
-    ref.set_neighbours(std::move(nf), std::move(nb));
-  }
+  expect_same_neighbour_sets(*eng, ref, scene);
+  give_reference_the_engine_sets(*eng, ref);
+  if (HasFatalFailure()) return;
 
   eng->compute_alpha(test::alpha_epsilon_of(scene));
   ref.compute_alpha();
-  EXPECT_LT(relative_error(by_id(eng->alphas(), ids, to_double), ref.alphas()), 1e-5) << "alpha";
-
-  // Three density iterations: density, lambda, the position correction and the error.
-  for (int it = 0; it < 3; ++it) {
-    const std::vector<glm::dvec3> before = ref.predicted_positions();
-    const DensityIterationResult e = eng->density_iteration(test::density_params_of(scene, static_cast<float>(scene.solver.omega)));
-    const double err_ref = ref.density_iteration();
-    const auto rho = by_id(eng->densities(), ids, to_double);
-    EXPECT_LT(relative_error(rho, ref.densities()), 1e-5) << "density, iteration " << it;
-    EXPECT_LT(relative_error(by_id(eng->lambdas(), ids, to_double), ref.lambdas()), 2e-4) << "lambda, iteration " << it;
-    EXPECT_NEAR(e.error, err_ref, 1e-4 * std::abs(err_ref) + 1e-7) << "density error, iteration " << it;
-    const auto xe = by_id(eng->predicted_positions(), ids, to_dvec);
-    EXPECT_LT(relative_error(difference(xe, before), difference(ref.predicted_positions(), before)), 2e-3)
-        << "position correction, iteration " << it;
-    // Keep both on exactly the same positions for the next phase.
-    ref.predicted_positions() = by_id(eng->predicted_positions(), ids, to_dvec);
-  }
+  EXPECT_LT(relative_error(by_id(eng->alphas(), eng->ids(), to_double), ref.alphas()), 1e-5) << "alpha";
+  expect_density_iterations_match(*eng, ref, scene);
   if (reference::reference_method(pc.method).alpha_every_iteration) return;  // the PBF family has no velocity phases of its own
-
-  eng->update_velocities(dt);
-  ref.update_velocities();
-  EXPECT_LT(relative_error(by_id(eng->velocities(), ids, to_dvec), ref.velocities()), 1e-4) << "velocity update";
-  ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
-
-  const std::vector<glm::dvec3> v_before = ref.velocities();
-  eng->apply_viscosity(dt, static_cast<float>(scene.solver.viscosity));
-  ref.apply_viscosity();
-  EXPECT_LT(relative_error(difference(by_id(eng->velocities(), ids, to_dvec), v_before),
-                           difference(ref.velocities(), v_before)), 1e-4) << "viscosity";
-  ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
-
-  for (int it = 0; it < 3; ++it) {
-    const std::vector<glm::dvec3> before = ref.velocities();
-    const double e = eng->velocity_iteration(dt, static_cast<float>(scene.solver.omega));
-    const double err_ref = ref.velocity_iteration();
-    EXPECT_LT(relative_error(by_id(eng->divergences(), ids, to_double), ref.divergence()), 1e-4)
-        << "divergence, iteration " << it;
-    EXPECT_NEAR(e, err_ref, 1e-4 * std::abs(err_ref) + 1e-9) << "divergence error, iteration " << it;
-    EXPECT_LT(relative_error(difference(by_id(eng->velocities(), ids, to_dvec), before),
-                             difference(ref.velocities(), before)), 2e-3) << "velocity correction, iteration " << it;
-    ref.velocities() = by_id(eng->velocities(), ids, to_dvec);
-  }
+  if (pc.moving_boundary) give_both_boundary_velocities(*eng, ref, seed);
+  expect_velocity_phases_match(*eng, ref, scene, dt);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Engine, EnginePhasesVsReference,
     ::testing::Values(PhaseCase{"rdfpbf", KernelKind::cubic, 0.0, "rdfpbf_cubic"},
                       PhaseCase{"dfpbf", KernelKind::poly6_spiky, 0.0, "dfpbf_poly6_spiky"},
+                      PhaseCase{"rdfpbf", KernelKind::cubic, 0.0, "rdfpbf_cubic_moving_boundary", true},
                       PhaseCase{"pbf", KernelKind::poly6_spiky, 0.1, "pbf_poly6_spiky_scorr"},
                       PhaseCase{"rpbf", KernelKind::cubic, 0.0, "rpbf_cubic"},
                       PhaseCase{"pbf_equality", KernelKind::cubic, 0.1, "pbf_equality_cubic_scorr"}),
@@ -220,7 +266,7 @@ TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
   reference::ReferenceSolver ref(scene, st);
   EXPECT_NEAR(make_engine_config(scene).fluid_volume, ref.fluid_volume(), 1e-6 * ref.fluid_volume());
   // Boundary particles are sorted once in the engine: match them by their exact position.
-  std::map<std::array<float, 3>, double> ref_volume;
+  std::map<std::tuple<float, float, float>, double> ref_volume;
   for (std::size_t b = 0; b < ref.boundary_positions().size(); ++b) {
     const glm::dvec3 p = ref.boundary_positions()[b];
     ref_volume[{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)}] = ref.boundary_volumes()[b];

@@ -20,6 +20,7 @@ EngineConfig grid_config(Vec3 lo, Vec3 hi, float h) {
   c.container_min = lo;
   c.container_max = hi;
   c.domain_margin = h;
+  c.grid = make_solver_grid(lo, hi, h);
   return c;
 }
 

@@ -274,9 +274,9 @@ void expect_same_bits(float got, float want, const std::string& what) {
 using OutputVtk = OutputTest;
 
 TEST_F(OutputVtk, RoundTripsAllArraysBigEndian) {
-  const std::vector<std::array<float, 3>> pos = {
+  const std::vector<Vec3> pos = {
       {0.0f, 1.0f, 2.0f}, {-0.0f, 1e-30f, -3.5e12f}, {0.1f, 0.2f, 0.3f}, {1.0f / 3.0f, -7.25f, 65504.0f}};
-  const std::vector<std::array<float, 3>> vel = {
+  const std::vector<Vec3> vel = {
       {3.0f, 4.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, {1e-3f, 2e-3f, 3e-3f}, {-1.5f, 2.5f, -3.5f}};
   const std::vector<float> ratio = {1.0f, 0.99f, 1.0125f, 1.5f};
   const std::vector<int> ids = {7, 0, -1, 2147483647};
@@ -290,8 +290,8 @@ TEST_F(OutputVtk, RoundTripsAllArraysBigEndian) {
   EXPECT_EQ(r.line(), "BINARY");
   EXPECT_EQ(r.line(), "DATASET POLYDATA");
   EXPECT_EQ(r.line(), "POINTS 4 float");
-  for (std::size_t i = 0; i < pos.size(); ++i)
-    for (int c = 0; c < 3; ++c) expect_same_bits(r.f32(), pos[i][c], "position");
+  for (const Vec3& q : pos)
+    for (float c : {q.x, q.y, q.z}) expect_same_bits(r.f32(), c, "position");
   r.end_block();
   EXPECT_EQ(r.line(), "VERTICES 4 8");
   for (int i = 0; i < 4; ++i) {
@@ -301,14 +301,14 @@ TEST_F(OutputVtk, RoundTripsAllArraysBigEndian) {
   r.end_block();
   EXPECT_EQ(r.line(), "POINT_DATA 4");
   EXPECT_EQ(r.line(), "VECTORS velocity float");
-  for (std::size_t i = 0; i < vel.size(); ++i)
-    for (int c = 0; c < 3; ++c) expect_same_bits(r.f32(), vel[i][c], "velocity");
+  for (const Vec3& q : vel)
+    for (float c : {q.x, q.y, q.z}) expect_same_bits(r.f32(), c, "velocity");
   r.end_block();
   const auto speed = r.scalars_f("speed", 4);
   EXPECT_EQ(speed[0], 5.0f);
   EXPECT_EQ(speed[1], 1.0f);
   for (std::size_t i = 0; i < vel.size(); ++i) {
-    const double x = vel[i][0], y = vel[i][1], z = vel[i][2];
+    const double x = vel[i].x, y = vel[i].y, z = vel[i].z;
     expect_same_bits(speed[i], static_cast<float>(std::sqrt(x * x + y * y + z * z)), "speed");
   }
   const auto got_ratio = r.scalars_f("density_ratio", 4);
@@ -321,14 +321,14 @@ TEST_F(OutputVtk, RoundTripsAllArraysBigEndian) {
 }
 
 TEST_F(OutputVtk, OptionalArraysLeftOut) {
-  const std::vector<std::array<float, 3>> pos = {{1.0f, 2.0f, 3.0f}, {4.0f, 5.0f, 6.0f}};
+  const std::vector<Vec3> pos = {{1.0f, 2.0f, 3.0f}, {4.0f, 5.0f, 6.0f}};
   const std::string file = p("only_points.vtk");
   write_vtk_particles(file, pos, {}, {}, {});
   VtkReader r{read_file(file)};
   for (int i = 0; i < 4; ++i) r.line();
   EXPECT_EQ(r.line(), "POINTS 2 float");
-  for (const auto& q : pos)
-    for (float c : q) expect_same_bits(r.f32(), c, "position");
+  for (const Vec3& q : pos)
+    for (float c : {q.x, q.y, q.z}) expect_same_bits(r.f32(), c, "position");
   r.end_block();
   EXPECT_EQ(r.line(), "VERTICES 2 4");
   for (int i = 0; i < 4; ++i) r.i32();
@@ -345,7 +345,7 @@ TEST_F(OutputVtk, OptionalArraysLeftOut) {
 }
 
 TEST_F(OutputVtk, MismatchedSizesThrowNamingTheArray) {
-  const std::vector<std::array<float, 3>> pos(3, {0.0f, 0.0f, 0.0f});
+  const std::vector<Vec3> pos(3, {0.0f, 0.0f, 0.0f});
   const std::string file = p("bad.vtk");
   const auto message = [&](auto&& call) -> std::string {
     try {

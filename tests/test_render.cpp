@@ -32,6 +32,7 @@
 
 namespace fs = std::filesystem;
 using namespace dfpbf::render;
+using dfpbf::Vec3;
 using dfpbf::test::is_background;
 using dfpbf::test::make_renderer;
 using dfpbf::test::pixel;
@@ -51,12 +52,12 @@ Camera test_camera() {
 
 // The pixel (column, row from the top) where the camera sees p, from GLM, independent of the
 // renderer's own matrices.
-std::array<int, 2> expected_pixel(const Camera& c, const Float3& p, int w, int h) {
-  const glm::mat4 view = glm::lookAt(glm::vec3(c.eye[0], c.eye[1], c.eye[2]),
-                                     glm::vec3(c.target[0], c.target[1], c.target[2]),
-                                     glm::vec3(c.up[0], c.up[1], c.up[2]));
+glm::vec3 to_glm(const Vec3& p) { return glm::vec3(p.x, p.y, p.z); }
+
+std::array<int, 2> expected_pixel(const Camera& c, const Vec3& p, int w, int h) {
+  const glm::mat4 view = glm::lookAt(to_glm(c.eye), to_glm(c.target), to_glm(c.up));
   const glm::mat4 proj = glm::perspective(glm::radians(c.fov_y_deg), float(w) / float(h), c.near_plane, c.far_plane);
-  const glm::vec4 clip = proj * view * glm::vec4(p[0], p[1], p[2], 1.0f);
+  const glm::vec4 clip = proj * view * glm::vec4(to_glm(p), 1.0f);
   const float x = (clip.x / clip.w * 0.5f + 0.5f) * w;
   const float y = (clip.y / clip.w * 0.5f + 0.5f) * h;  // from the bottom
   return {static_cast<int>(std::floor(x)), static_cast<int>(std::floor(h - y))};
@@ -92,7 +93,7 @@ TEST(Render, KnownParticlesLandWhereTheCameraSeesThemInTheirColours) {
   r->set_camera(cam);
   r->set_draw_container(false);
   const float radius = 0.06f, vmax = 2.0f;
-  const std::vector<Float3> p = {{-0.4f, 0.0f, 0.15f}, {0.4f, 0.0f, 0.15f}, {0.0f, 0.0f, -0.25f}};
+  const std::vector<Vec3> p = {{-0.4f, 0.0f, 0.15f}, {0.4f, 0.0f, 0.15f}, {0.0f, 0.0f, -0.25f}};
   const std::vector<float> speed = {0.0f, 2.0f, 0.5f};  // blue, red, between cyan and yellow
   r->render(p, speed, RenderBox{{-1, -1, -1}, {1, 1, 1}}, radius, vmax);
 
@@ -117,7 +118,7 @@ TEST(Render, KnownParticlesLandWhereTheCameraSeesThemInTheirColours) {
           << "particle " << i << " looks like the speed of particle " << j;
     }
     // Three radii to the side there is nothing.
-    const auto beside = expected_pixel(cam, {p[i][0] + 3 * radius, p[i][1], p[i][2]}, W, H);
+    const auto beside = expected_pixel(cam, {p[i].x + 3 * radius, p[i].y, p[i].z}, W, H);
     EXPECT_TRUE(is_background(pixel(*r, beside[0], beside[1]))) << "particle " << i << " is too large";
   }
   // Background: the corners and the centre (between the particles).
@@ -138,12 +139,12 @@ TEST(Render, NearerParticleWinsWhereTheyOverlapWhateverTheDrawOrder) {
   r->set_camera(cam);
   r->set_draw_container(false);
   const float radius = 0.1f, vmax = 1.0f;
-  const Float3 near_p{0.0f, -0.5f, 0.0f}, far_p{0.12f, 0.3f, 0.0f};
+  const Vec3 near_p{0.0f, -0.5f, 0.0f}, far_p{0.12f, 0.3f, 0.0f};
   const Rgb near_colour = speed_colour(vmax, vmax), far_colour = speed_colour(0.0f, vmax);  // red, blue
-  const auto overlap = expected_pixel(cam, {far_p[0] - 0.06f, far_p[1], far_p[2]}, W, H);
-  const auto far_only = expected_pixel(cam, {far_p[0] + 0.07f, far_p[1], far_p[2]}, W, H);
+  const auto overlap = expected_pixel(cam, {far_p.x - 0.06f, far_p.y, far_p.z}, W, H);
+  const auto far_only = expected_pixel(cam, {far_p.x + 0.07f, far_p.y, far_p.z}, W, H);
   for (bool near_first : {true, false}) {
-    std::vector<Float3> p = {near_p, far_p};
+    std::vector<Vec3> p = {near_p, far_p};
     std::vector<float> s = {vmax, 0.0f};
     if (!near_first) {
       std::swap(p[0], p[1]);
@@ -165,8 +166,8 @@ TEST(Render, DefaultCameraFramesTheContainer) {
   const RenderBox box{{0, 0, 0}, {0.6f, 0.3f, 0.4f}};
   const Camera cam = r->camera_for(box);
   for (int k = 0; k < 8; ++k) {
-    const Float3 corner{(k & 1) ? box.max[0] : box.min[0], (k & 2) ? box.max[1] : box.min[1],
-                        (k & 4) ? box.max[2] : box.min[2]};
+    const Vec3 corner{(k & 1) ? box.max.x : box.min.x, (k & 2) ? box.max.y : box.min.y,
+                      (k & 4) ? box.max.z : box.min.z};
     const auto at = expected_pixel(cam, corner, W, H);
     EXPECT_TRUE(at[0] >= 0 && at[0] < W && at[1] >= 0 && at[1] < H) << "corner " << k << " off the frame";
   }

@@ -34,6 +34,7 @@
 
 namespace fs = std::filesystem;
 using namespace dfpbf::render;
+using dfpbf::Vec3;
 using dfpbf::test::is_background;
 using dfpbf::test::pixel;
 using dfpbf::test::run_dfpbf;
@@ -129,15 +130,17 @@ Camera front_view(FrameRenderer& r) {
 
 TEST(RenderCamera, SceneCameraHoldsTheWholeBoxBetweenItsPlanes) {
   const RenderBox box{{0, 0, 0}, {2, 1, 1}};
-  for (const Float3& eye : {Float3{1, -3, 2}, Float3{1, 0.5f, 0.5f} /* inside */, Float3{-4, 6, 0.5f}}) {
+  for (const Vec3& eye : {Vec3{1, -3, 2}, Vec3{1, 0.5f, 0.5f} /* inside */, Vec3{-4, 6, 0.5f}}) {
     const Camera c = camera_looking_at(eye, {1, 0.5f, 0.5f}, {0, 0, 1}, 50.0f, box);
-    EXPECT_EQ(c.eye, eye);
+    EXPECT_EQ(c.eye.x, eye.x);
+    EXPECT_EQ(c.eye.y, eye.y);
+    EXPECT_EQ(c.eye.z, eye.z);
     EXPECT_FLOAT_EQ(c.fov_y_deg, 50.0f);
     EXPECT_GT(c.near_plane, 0.0f);
     for (int k = 0; k < 8; ++k) {
-      const glm::vec3 p((k & 1) ? box.max[0] : box.min[0], (k & 2) ? box.max[1] : box.min[1],
-                        (k & 4) ? box.max[2] : box.min[2]);
-      const float d = glm::length(p - glm::vec3(eye[0], eye[1], eye[2]));
+      const glm::vec3 p((k & 1) ? box.max.x : box.min.x, (k & 2) ? box.max.y : box.min.y,
+                        (k & 4) ? box.max.z : box.min.z);
+      const float d = glm::length(p - glm::vec3(eye.x, eye.y, eye.z));
       EXPECT_LT(d, c.far_plane) << "corner " << k << " beyond the far plane";
       EXPECT_GT(d, c.near_plane) << "corner " << k << " before the near plane";
     }

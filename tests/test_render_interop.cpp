@@ -8,6 +8,7 @@
 
 #if defined(DFPBF_HAVE_RENDER) && defined(DFPBF_RENDER_CUDA_SHARING)
 
+#include "engine/backend_factory.h"
 #include "engine/cuda_backend.h"
 #include "engine/simulation.h"
 #include "engine_test_support.h"
@@ -48,8 +49,7 @@ TEST(RenderInterop, SharedBufferImageEqualsUploadedImage) {
   // A small dam break, a few steps in, so that the particles move and have different speeds.
   const Scene scene = test::box_scene({0.6, 0.3, 0.4}, {0, 0, 0}, {0.25, 0.3, 0.3}, 0.0125, "rdfpbf");
   const InitialState st = sample_scene(scene);
-  Simulation sim(scene, make_cuda_backend(make_engine_config(scene), test::to_vec3s(st.fluid_positions),
-                                          test::to_vec3s(st.fluid_velocities), test::to_vec3s(st.boundary_positions), 0));
+  Simulation sim(scene, make_backend("cuda", scene, st).backend);
   for (int i = 0; i < 20; ++i) sim.step();
   Backend& b = sim.backend();
   const std::size_t n = b.fluid_count();
@@ -65,16 +65,14 @@ TEST(RenderInterop, SharedBufferImageEqualsUploadedImage) {
   std::vector<Vec3> x, v;
   std::vector<uint32_t> id;
   b.download(x, v, id);
-  std::vector<render::Float3> pos(n);
   std::vector<float> speed(n);
   double max_speed = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    pos[i] = {x[i].x, x[i].y, x[i].z};
     speed[i] = std::sqrt(v[i].x * v[i].x + v[i].y * v[i].y + v[i].z * v[i].z);
     max_speed = std::max<double>(max_speed, speed[i]);
   }
   ASSERT_GT(max_speed, 0.05) << "the particles should be moving after 20 steps";
-  r->render(pos, speed, box, radius, vmax);
+  r->render(x, speed, box, radius, vmax);
   const std::vector<uint8_t>& uploaded = r->pixels();
   ASSERT_EQ(shared.size(), uploaded.size());
 

@@ -268,22 +268,26 @@ class FuzzRunner {
       }
     }
 
-    if (!problems.empty()) {
-      const std::string keep =
-          (fs::temp_directory_path() / ("dfpbf_fuzz_failure_" + test_ + "_" + std::to_string(c.index) + ".json"))
-              .string();
-      std::ofstream(keep, std::ios::binary) << c.text;
-      std::string command;
-      for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
-      std::string all;
-      for (const std::string& p : problems) all += "\n  - " + p;
-      ADD_FAILURE() << "seed " << seed() << ", case " << c.index << " (" << c.what << "):" << all
-                    << "\n  scene kept as " << keep << "\n  command: " << command << "\n  exit " << r.exit_code
-                    << ", signal " << r.signal << "\n  stderr: " << tail(r.err)
-                    << "\n  rerun: DFPBF_FUZZ_SEED=" << seed() << " DFPBF_FUZZ_CASE=" << c.index
-                    << " dfpbf_tests --gtest_filter=SceneFuzz." << test_;
-    }
+    if (!problems.empty()) report(c, args, problems, r);
     fs::remove_all(out_dir);
+  }
+
+  // A case that went wrong: keep its scene, and say how to run it again.
+  void report(const Case& c, const std::vector<std::string>& args, const std::vector<std::string>& problems,
+              const ChildResult& r) const {
+    const std::string keep =
+        (fs::temp_directory_path() / ("dfpbf_fuzz_failure_" + test_ + "_" + std::to_string(c.index) + ".json"))
+            .string();
+    std::ofstream(keep, std::ios::binary) << c.text;
+    std::string command;
+    for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
+    std::string all;
+    for (const std::string& p : problems) all += "\n  - " + p;
+    ADD_FAILURE() << "seed " << seed() << ", case " << c.index << " (" << c.what << "):" << all
+                  << "\n  scene kept as " << keep << "\n  command: " << command << "\n  exit " << r.exit_code
+                  << ", signal " << r.signal << "\n  stderr: " << tail(r.err)
+                  << "\n  rerun: DFPBF_FUZZ_SEED=" << seed() << " DFPBF_FUZZ_CASE=" << c.index
+                  << " dfpbf_tests --gtest_filter=SceneFuzz." << test_;
   }
 
   ~FuzzRunner() {

@@ -1,6 +1,7 @@
 // Scene files (host/scene/scene_loader.h, docs/scenes.md): every bad input gives a message
-// naming the file, the key and what was expected; --set overrides; the shipped scenes load and
-// give the particle counts the docs and the paper state.
+// naming the file, the key and what was expected; the shipped scenes load and give the particle
+// counts the docs and the paper state. --set overrides: test_scene_overrides.cpp; defaults, the
+// printer and the key tables: test_scene_keys.cpp.
 #include "scene/sampling.h"
 #include "scene/scene.h"
 #include "engine/method_registry.h"
@@ -179,8 +180,8 @@ TEST(SceneLoader, DefaultsForOptionalKeys) {
 
 TEST(SceneLoader, MissingKey) {
   json j = base();
-  j["solver"].erase("method");
-  expect_json_error(j, {"missing key 'solver.method'", "expected one of pbf, rpbf, dfpbf, rdfpbf"});
+  j["container"].erase("min");
+  expect_json_error(j, {"missing key 'container.min'", "expected an array of 3 numbers"});
   j = base();
   j.erase("particle_radius");
   expect_json_error(j, {"missing key 'particle_radius'", "expected a positive number"});
@@ -198,15 +199,34 @@ TEST(SceneLoader, MissingKey) {
   expect_json_error(j, {"missing key 'name'", "expected a non-empty name"});
 }
 
-TEST(SceneLoader, EverySolverKeyIsRequired) {
-  for (const char* k : {"method", "omega", "density_error", "divergence_error",
-                        "min_density_iterations", "max_density_iterations",
-                        "min_velocity_iterations", "max_velocity_iterations", "epsilon", "kernel",
-                        "viscosity", "scorr_k", "scorr_n", "scorr_dq"}) {
+// No solver key is required (docs/scenes.md): each left out takes the struct's default, or for
+// omega and epsilon the method's own (the registry's).
+TEST(SceneLoader, EverySolverKeyHasADefault) {
+  const dfpbf::SolverSettings d;
+  const dfpbf::MethodDefaults& m = dfpbf::builtin_methods().find("rdfpbf")->defaults;
+  const std::map<std::string, std::function<bool(const dfpbf::SolverSettings&)>> is_default = {
+      {"method", [&](const auto& s) { return s.method == d.method; }},
+      {"omega", [&](const auto& s) { return s.omega == m.omega; }},
+      {"density_error", [&](const auto& s) { return s.density_error == d.density_error; }},
+      {"divergence_error", [&](const auto& s) { return s.divergence_error == d.divergence_error; }},
+      {"min_density_iterations", [&](const auto& s) { return s.min_density_iterations == d.min_density_iterations; }},
+      {"max_density_iterations", [&](const auto& s) { return s.max_density_iterations == d.max_density_iterations; }},
+      {"min_velocity_iterations", [&](const auto& s) { return s.min_velocity_iterations == d.min_velocity_iterations; }},
+      {"max_velocity_iterations", [&](const auto& s) { return s.max_velocity_iterations == d.max_velocity_iterations; }},
+      {"epsilon", [&](const auto& s) { return s.epsilon == m.epsilon; }},
+      {"kernel", [&](const auto& s) { return s.kernel == d.kernel; }},
+      {"viscosity", [&](const auto& s) { return s.viscosity == d.viscosity; }},
+      {"scorr_k", [&](const auto& s) { return s.scorr_k == d.scorr_k; }},
+      {"scorr_n", [&](const auto& s) { return s.scorr_n == d.scorr_n; }},
+      {"scorr_dq", [&](const auto& s) { return s.scorr_dq == d.scorr_dq; }}};
+  for (const auto& [k, check] : is_default) {
     json j = base();
     j["solver"].erase(k);
-    expect_json_error(j, {"missing key 'solver." + std::string(k) + "'", "(expected "});
+    EXPECT_TRUE(check(parse(j).solver)) << k;
   }
+  json j = base();
+  j.erase("solver");
+  EXPECT_TRUE(is_default.at("epsilon")(parse(j).solver));
 }
 
 TEST(SceneLoader, MisspelledKeySuggestsTheNearest) {
@@ -456,87 +476,6 @@ TEST(SceneLoader, MissingFile) {
 TEST(SceneLoader, SourcePathIsThePathGiven) {
   const std::string path = DFPBF_SOURCE_DIR "/scenes/default.json";
   EXPECT_EQ(dfpbf::load_scene(path).source_path, path);
-}
-
-TEST(SceneOverrides, ParseOverride) {
-  SceneOverride o = dfpbf::parse_override("a.b=1");
-  EXPECT_EQ(o.key, "a.b");
-  EXPECT_EQ(o.value, "1");
-  o = dfpbf::parse_override("name=a=b");  // the first '=' splits
-  EXPECT_EQ(o.key, "name");
-  EXPECT_EQ(o.value, "a=b");
-  o = dfpbf::parse_override("description=");
-  EXPECT_EQ(o.value, "");
-}
-
-TEST(SceneOverrides, BadSyntax) {
-  expect_error([] { dfpbf::parse_override("solver.omega"); }, {"--set 'solver.omega'", "expected KEY=VALUE"},
-               "--set");
-  expect_error([] { dfpbf::parse_override("=0.2"); }, {"--set '=0.2'", "key before '=' is empty"}, "--set");
-  expect_error([] { dfpbf::parse_override(""); }, {"expected KEY=VALUE"}, "--set");
-}
-
-TEST(SceneOverrides, BadKey) {
-  expect_json_error(base(), {"scenes/x.json: unknown key 'solver.omgea' given with --set solver.omgea=0.2",
-                             "did you mean 'solver.omega'?"},
-                    {{"solver.omgea", "0.2"}});
-  expect_json_error(base(), {"unknown key 'gravity.x'", "--set", "takes one whole value"}, {{"gravity.x", "1"}});
-  expect_json_error(base(), {"unknown key 'fluid_blocks.first'", "--set", "as in fluid_blocks.0.min"},
-                    {{"fluid_blocks.first", "1"}});
-  expect_json_error(base(), {"key 'fluid_blocks.3'", "--set", "has 1 element(s)"}, {{"fluid_blocks.3.min", "[0,0,0]"}});
-  expect_json_error(base(), {"key 'time..dt'", "--set", "empty part"}, {{"time..dt", "1"}});
-  expect_json_error(base(), {"key 'fluid_blocks.99999999999999999999'", "has 1 element(s)"},
-                    {{"fluid_blocks.99999999999999999999.min", "[0,0,0]"}});
-}
-
-TEST(SceneOverrides, ChangeValues) {
-  const dfpbf::Scene s = parse(base(), {{"time.dt", "0.002"},
-                                        {"gravity", "[0, 0, -1]"},
-                                        {"solver.kernel", "poly6_spiky"},  // bare word: a string
-                                        {"solver.max_density_iterations", "7"},
-                                        {"name", "123"},                  // string key: the text
-                                        {"fluid_blocks.0.velocity", "[1, 0, 0]"},
-                                        {"output.vtk_every", "5"}});
-  EXPECT_EQ(s.time.dt, 0.002);
-  EXPECT_EQ(s.gravity, glm::dvec3(0, 0, -1));
-  EXPECT_EQ(s.solver.kernel, dfpbf::KernelKind::poly6_spiky);
-  EXPECT_EQ(s.solver.max_density_iterations, 7);
-  EXPECT_EQ(s.name, "123");
-  EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(1, 0, 0));
-  EXPECT_EQ(s.output.vtk_every, 5);
-  const dfpbf::Scene g = parse(base(), {{"boundary.volume_scale", "0.5"}});
-  EXPECT_FALSE(g.boundary_volume_calibrated);
-  EXPECT_EQ(g.boundary_volume_scale, 0.5);
-  json k = base();
-  k["boundary"]["volume_scale"] = 0.5;
-  EXPECT_TRUE(parse(k, {{"boundary.volume_scale", "calibrated"}}).boundary_volume_calibrated);
-  EXPECT_FALSE(parse(base(), {{"boundary.clamp", "false"}}).clamp_to_container);
-  // Later overrides win; a section the file leaves out is created.
-  json j = base();
-  j.erase("output");
-  const dfpbf::Scene t = parse(j, {{"time.dt", "0.002"}, {"time.dt", "0.003"}, {"output.vtk_every", "2"}});
-  EXPECT_EQ(t.time.dt, 0.003);
-  EXPECT_EQ(t.output.vtk_every, 2);
-}
-
-TEST(SceneOverrides, BadValueSaysItCameFromSet) {
-  expect_json_error(base(), {"key 'time.dt': expected a positive number, got \"abc\"", "--set time.dt=abc"},
-                    {{"time.dt", "abc"}});
-  expect_json_error(base(), {"unknown key 'time.dtt'", "did you mean 'time.dt'?", "--set time="},
-                    {{"time", R"({"mode": "fixed", "dtt": 1})"}});
-  // A value that does not read as JSON is a string, even one that nearly does.
-  expect_json_error(base(), {"key 'time.dt'", "got \"1e999\"", "--set time.dt=1e999"}, {{"time.dt", "1e999"}});
-}
-
-TEST(SceneOverrides, DefaultOmegaFollowsTheMethod) {
-  EXPECT_EQ(parse(base()).solver.omega, 0.1);  // rdfpbf
-  EXPECT_EQ(parse(base(), {{"solver.method", "dfpbf"}}).solver.omega, 0.0);
-  EXPECT_EQ(parse(base(), {{"solver.method", "pbf"}}).solver.omega, 0.0);
-  EXPECT_EQ(parse(base(), {{"solver.method", "rpbf"}}).solver.omega, 0.1);
-  EXPECT_EQ(parse(base(), {{"solver.method", "dfpbf"}, {"solver.omega", "0.3"}}).solver.omega, 0.3);
-  json j = base();
-  j["solver"]["omega"] = 0.25;
-  EXPECT_EQ(parse(j, {{"solver.omega", "default"}, {"solver.method", "pbf"}}).solver.omega, 0.0);
 }
 
 // The shipped scenes: each loads, and its particle counts are those docs/scenes.md lists.

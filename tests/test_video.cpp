@@ -36,6 +36,7 @@
 
 namespace fs = std::filesystem;
 using namespace dfpbf::render;
+using dfpbf::Vec3;
 using dfpbf::test::is_background;
 using dfpbf::test::make_renderer;
 using dfpbf::test::pixel;
@@ -213,7 +214,7 @@ TEST(Overlay, ColourBarFollowsTheColourMapAndTheTimeIsWritten) {
 TEST(Overlay, AsynchronousReadBackGivesTheSamePixels) {
   constexpr int W = 128, H = 96;
   RENDERER_OR_SKIP(r, W, H);
-  const std::vector<Float3> p = {{0.5f, 0.5f, 0.5f}};
+  const std::vector<Vec3> p = {{0.5f, 0.5f, 0.5f}};
   const RenderBox box{{0, 0, 0}, {1, 1, 1}};
   r->set_time(0.5);
   r->render(p, {1.0f}, box, 0.1f, 2.0f);

@@ -109,16 +109,22 @@ if has compare; then
   done
 fi
 
-if has sanitize; then
-  cat > "$OUT/tiny.json" <<'JSON'
-{"name": "tiny", "particle_radius": 0.025, "container": {"min": [0,0,0], "max": [0.6,0.3,0.4]},
+# The small rdfpbf dam break the compute-sanitizer runs use: tiny_scene NAME STEPS [MORE] writes
+# it to stdout, named NAME, STEPS steps long, MORE (', "key": value') added after "time".
+tiny_scene() {
+  cat <<JSON
+{"name": "$1", "particle_radius": 0.025, "container": {"min": [0,0,0], "max": [0.6,0.3,0.4]},
  "fluid_blocks": [{"min": [0,0,0], "max": [0.25,0.3,0.3]}],
  "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
    "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
    "max_velocity_iterations": 100, "epsilon": "default", "kernel": "cubic", "viscosity": 1e-3,
    "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2},
- "time": {"mode": "fixed", "dt": 0.005, "steps": 5}}
+ "time": {"mode": "fixed", "dt": 0.005, "steps": $2}${3:-}}
 JSON
+}
+
+if has sanitize; then
+  tiny_scene tiny 5 >"$OUT/tiny.json"
   for tool in memcheck racecheck; do
     compute-sanitizer --tool $tool --error-exitcode 9 $BIN run "$OUT/tiny.json" --backend cuda --quiet \
       --out "$OUT/san-$tool" >"$OUT/sanitizer-$tool.log" 2>&1
@@ -193,15 +199,7 @@ if has render; then
   (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='RenderInterop*:Render*:Overlay*:SceneRender*:VideoCli*:PngQueue*' >"$OUT/render-tests.log" 2>&1)
   note "render tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/render-tests.log" | tr '\n' ' ')"
   grep -E '^\[  (FAILED|SKIPPED) +\] [A-Za-z]' "$OUT/render-tests.log" | sed 's/^/   /' | head -10
-  cat > "$OUT/render-tiny.json" <<'JSON'
-{"name": "render-tiny", "particle_radius": 0.025, "container": {"min": [0,0,0], "max": [0.6,0.3,0.4]},
- "fluid_blocks": [{"min": [0,0,0], "max": [0.25,0.3,0.3]}],
- "solver": {"method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
-   "min_density_iterations": 1, "max_density_iterations": 100, "min_velocity_iterations": 1,
-   "max_velocity_iterations": 100, "epsilon": "default", "kernel": "cubic", "viscosity": 1e-3,
-   "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2},
- "time": {"mode": "fixed", "dt": 0.005, "steps": 8}, "render": {"fps": 200}}
-JSON
+  tiny_scene render-tiny 8 ', "render": {"fps": 200}' >"$OUT/render-tiny.json"
   compute-sanitizer --tool memcheck --error-exitcode 9 $BIN run "$OUT/render-tiny.json" --backend cuda --quiet \
     --width 320 --height 180 --out "$OUT/render-san" >"$OUT/render-sanitizer.log" 2>&1
   note "compute-sanitizer memcheck, CUDA run with frames (CUDA-GL sharing): exit $? ($(grep -E 'ERROR SUMMARY' "$OUT/render-sanitizer.log" | head -1); $(grep -E 'particles to GL' "$OUT/render-sanitizer.log" | sed 's/^ *//'))"

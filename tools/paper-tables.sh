@@ -9,12 +9,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 backend=cpu bin=build/dfpbf out=bench/out/paper-tables steps=""
+# Each option sets the variable of its name: --bin PATH sets bin.
 while [ $# -gt 0 ]; do
   case "$1" in
-    --backend) backend=$2; shift 2 ;;
-    --bin) bin=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --steps) steps=$2; shift 2 ;;
+    --backend | --bin | --out | --steps) printf -v "${1#--}" '%s' "$2"; shift 2 ;;
     *) echo "paper-tables: unknown option '$1' (--backend, --bin, --out, --steps)" >&2; exit 2 ;;
   esac
 done

@@ -21,6 +21,7 @@ DFPBF_HD inline Vec3 operator*(Vec3 a, float s) { return {s * a.x, s * a.y, s * 
 DFPBF_HD inline Vec3& operator+=(Vec3& a, Vec3 b) { a.x += b.x; a.y += b.y; a.z += b.z; return a; }
 DFPBF_HD inline Vec3& operator-=(Vec3& a, Vec3 b) { a.x -= b.x; a.y -= b.y; a.z -= b.z; return a; }
 DFPBF_HD inline float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+DFPBF_HD inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 DFPBF_HD inline float length_squared(Vec3 a) { return dot(a, a); }
 DFPBF_HD inline float length(Vec3 a) { return sqrtf(dot(a, a)); }
 DFPBF_HD inline bool is_finite(float v) {

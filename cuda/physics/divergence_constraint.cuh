@@ -12,7 +12,7 @@
 
 namespace dfpbf {
 
-// Static boundary particles have velocity 0, so v_ib = v_i.
+// v_ib = v_i - v_b; a resting boundary (boundary_v null, the static container) has v_b = 0.
 template <class Lanes = SingleLane>
 DFPBF_HD inline float velocity_divergence(uint32_t i, const Neighbourhood& nb, const Vec3* v,
                                           const Lanes& lanes = Lanes{}) {
@@ -26,7 +26,8 @@ DFPBF_HD inline float velocity_divergence(uint32_t i, const Neighbourhood& nb, c
   float boundary = 0.0f;
   for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
     const Vec3 xib = xi - nb.boundary_x[b];
-    boundary += nb.boundary_volume[b] * dot(vi, nb.kernel.grad(xib, length_squared(xib)));
+    const Vec3 vib = nb.boundary_v ? vi - nb.boundary_v[b] : vi;
+    boundary += nb.boundary_volume[b] * dot(vib, nb.kernel.grad(xib, length_squared(xib)));
   });
   return nb.volume * lanes.sum(fluid) + lanes.sum(boundary);
 }

@@ -23,6 +23,7 @@ struct Neighbourhood {
   NeighbourList fluid;         // fluid neighbours, the particle itself excluded
   const Vec3* boundary_x;      // boundary positions
   const float* boundary_volume;
+  const Vec3* boundary_v;      // boundary velocities; null while every boundary particle rests
   NeighbourList boundary;      // boundary neighbours
   float volume;                // V of every fluid particle
   SphKernel kernel;

@@ -2,6 +2,8 @@
 
 #if defined(DFPBF_HAVE_RENDER)
 
+#include "engine/point_conversion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,10 +17,6 @@ double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_c
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-render::Float3 to_float3(const glm::dvec3& v) {
-  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
-}
-
 }  // namespace
 
 FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, const InitialState& initial) {
@@ -26,12 +24,12 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   try_sharing_ = settings.cuda_device >= 0;
   const RenderSettings& look = scene.render;
   fps_ = settings.fps > 0 ? settings.fps : look.fps;
-  box_.min = to_float3(scene.container.min);
-  box_.max = to_float3(scene.container.max);
+  box_.min = to_vec3(scene.container.min);
+  box_.max = to_vec3(scene.container.max);
   radius_ = static_cast<float>(scene.particle_radius);
   if (look.camera) {
     const RenderCamera& c = *look.camera;
-    renderer_->set_camera(render::camera_looking_at(to_float3(c.position), to_float3(c.look_at), to_float3(c.up),
+    renderer_->set_camera(render::camera_looking_at(to_vec3(c.position), to_vec3(c.look_at), to_vec3(c.up),
                                                     static_cast<float>(c.fov_deg), box_));
   }
   // Automatic top of the colour map: the speed of a fall through the container's height.
@@ -43,11 +41,8 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   speed_max_ = static_cast<float>(settings.speed_max > 0 ? settings.speed_max : look.speed_max.value_or(automatic));
   if (!(speed_max_ > speed_min_)) speed_max_ = speed_min_ + 1e-3f;  // --speed-max below render.speed_min
   renderer_->set_speed_min(speed_min_);
-  if (look.show_boundary) {
-    std::vector<render::Float3> body(initial.boundary_positions.size());
-    for (std::size_t i = 0; i < body.size(); ++i) body[i] = to_float3(initial.boundary_positions[i]);
-    renderer_->set_body_particles(body, radius_ * 0.5f);  // smaller, so that the fluid shows between them
-  }
+  // Smaller, so that the fluid shows between them.
+  if (look.show_boundary) renderer_->set_body_particles(to_vec3s(initial.boundary_positions), radius_ * 0.5f);
 }
 
 FrameOutput::~FrameOutput() {
@@ -78,13 +73,9 @@ void FrameOutput::fill_buffer(Backend& b) {
   }
   shared_ = false;
   b.download(x_, v_, id_);
-  positions_.resize(x_.size());
-  speed_.resize(x_.size());
-  for (std::size_t i = 0; i < x_.size(); ++i) {
-    positions_[i] = {x_[i].x, x_[i].y, x_[i].z};
-    speed_[i] = std::sqrt(v_[i].x * v_[i].x + v_[i].y * v_[i].y + v_[i].z * v_[i].z);
-  }
-  renderer_->upload_particles(positions_, speed_);
+  speed_.resize(v_.size());
+  for (std::size_t i = 0; i < v_.size(); ++i) speed_[i] = length(v_[i]);
+  renderer_->upload_particles(x_, speed_);
 }
 
 void FrameOutput::catch_up(Backend& b, double t, long step) {

@@ -88,7 +88,6 @@ class FrameOutput {
   bool shared_ = false;  // the last frame's particles came through CUDA-GL sharing
   std::vector<Vec3> x_, v_;
   std::vector<uint32_t> id_;
-  std::vector<render::Float3> positions_;
   std::vector<float> speed_;
   std::string dir_;
   long next_ = 0, written_ = 0;

@@ -6,6 +6,7 @@
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
+#include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/sph_kernel.cuh"
 #include "cuda/physics/stop_rule.cuh"
 #include "cuda/physics/wind_field.cuh"
@@ -24,12 +25,47 @@ struct EngineConfig {
   float particle_radius;
   float fluid_volume;       // V of eq. (5)
   float boundary_volume_scale;  // gamma in V_b = gamma / sum_k W_bk (docs/physics.md)
+  float particle_mass;      // rho0 V, kg: the fluid's impulse on the bodies
   Vec3 gravity;
   Vec3 container_min, container_max;
   float domain_margin;      // fluid outside the container grown by this has escaped
+  GridGeometry grid;        // the solver grid (make_solver_grid): cells of h over the container
   ContainerClamp clamp;     // collision response with the container walls (prediction included)
   float max_correction;     // the density solver's trust region, m (correction_bound.cuh); 0: none
   float warm_start;         // theta: share of the last step's density multipliers carried over
+  // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
+  // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
+  bool collect_body_forces = false;
+};
+
+// The fluid's state to start from, in the engine's floats (index = particle id).
+struct FluidState {
+  std::vector<Vec3> x, v;  // v may be empty: at rest
+};
+
+// The boundary particles as both backends hold them: in grid order, with their Akinci volumes
+// and the grid's cell ranges, prepared once in one place (boundary_set.h) and handed to the
+// backend whole. Static container and moving bodies are the same thing with other velocities.
+struct BoundarySet {
+  std::vector<Vec3> x;
+  std::vector<Vec3> v;
+  std::vector<float> volume;
+  std::vector<uint32_t> body;        // the body each particle belongs to; 0 is the container
+  std::vector<uint32_t> cell_start;  // cell_count() + 1 entries
+  uint32_t body_count = 1;
+  bool moving = false;               // some v != 0: the velocity solver reads v
+};
+
+// The fluid's force on one body over a step (impulse / dt), and its torque about the origin.
+struct BodyForce {
+  double force[3] = {0.0, 0.0, 0.0};   // N
+  double torque[3] = {0.0, 0.0, 0.0};  // N m
+};
+
+// The fluid's impulse on one body over a step, and its moment about the origin.
+struct BodyImpulse {
+  double impulse[3] = {0.0, 0.0, 0.0};  // N s
+  double moment[3] = {0.0, 0.0, 0.0};   // N m s
 };
 
 // What a method's density solve asks of the backend (methods/step_phases.h builds it).
@@ -134,6 +170,15 @@ class Backend {
     } while (keep_iterating(rule, r.error, r.iterations));
     return r;
   }
+  // Where config.collect_body_forces: adds this (sub-)step's impulse of the fluid on each body
+  // (boundary_reaction.cuh), from the multipliers summed since the last call, and clears the sums.
+  // Call after the solvers and before finish_step(), with the (sub-)step's dt.
+  virtual void accumulate_body_impulses(float dt) = 0;
+  // The impulses accumulated since the last call, one a body; empty where not collected.
+  virtual std::vector<BodyImpulse> take_body_impulses() = 0;
+  // The boundary moved (an update hook, simulation.h): take its new positions and velocities;
+  // the next build_neighbourhoods() sees them. The set comes from prepare_boundary().
+  virtual void set_boundary(const BoundarySet& boundary) = 0;
   // Step 9 and the checks.
   virtual FinishResult finish_step() = 0;
   // The trust region's work since the last call (call after finish_step()): the count always, the

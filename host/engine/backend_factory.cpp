@@ -1,8 +1,10 @@
 #include "engine/backend_factory.h"
 
+#include "engine/boundary_set.h"
 #include "engine/cpu_backend.h"
 #include "engine/cuda_backend.h"
 #include "engine/device_query.h"
+#include "engine/point_conversion.h"
 #include "engine/simulation.h"
 
 #include <stdexcept>
@@ -19,16 +21,17 @@ GpuQuery query_gpus() {
 #endif
 
 namespace {
-std::vector<Vec3> to_vec3s(const std::vector<glm::dvec3>& in) {
-  std::vector<Vec3> out(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i)
-    out[i] = Vec3{static_cast<float>(in[i].x), static_cast<float>(in[i].y), static_cast<float>(in[i].z)};
-  return out;
+FluidState fluid_state(const InitialState& initial) {
+  return FluidState{to_vec3s(initial.fluid_positions), to_vec3s(initial.fluid_velocities)};
+}
+
+BoundarySet container_boundary(const EngineConfig& config, const InitialState& initial) {
+  return prepare_boundary(config, BoundaryInput{to_vec3s(initial.boundary_positions), {}, {}});
 }
 
 std::unique_ptr<Backend> make_cpu(const Scene& scene, const InitialState& initial) {
-  return std::make_unique<CpuBackend>(make_engine_config(scene), to_vec3s(initial.fluid_positions),
-                                      to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions));
+  const EngineConfig config = make_engine_config(scene);
+  return std::make_unique<CpuBackend>(config, fluid_state(initial), container_boundary(config, initial));
 }
 }  // namespace
 
@@ -43,8 +46,11 @@ BackendChoice make_backend(const std::string& which, const Scene& scene, const I
 #if defined(DFPBF_HAVE_CUDA)
   try {
     constexpr int device = 0;
-    auto b = make_cuda_backend(make_engine_config(scene), to_vec3s(initial.fluid_positions),
-                               to_vec3s(initial.fluid_velocities), to_vec3s(initial.boundary_positions), device);
+    // DFPBF_CUDA_LANES and DFPBF_CUDA_DETERMINISTIC first, so that a bad value stops the run
+    // before any set-up.
+    const CudaTuning tuning = cuda_tuning_from_environment();
+    const EngineConfig config = make_engine_config(scene);
+    auto b = make_cuda_backend(config, fluid_state(initial), container_boundary(config, initial), tuning, device);
     return {std::move(b), which == "cuda" ? "cuda backend, as asked" : "cuda backend (auto: a usable GPU was found)",
             device};
   } catch (const std::invalid_argument& e) {

@@ -1,26 +1,26 @@
-// The CPU backend: OpenMP loops, each a thin wrapper around the per-particle functions of
-// cuda/physics/ that the CUDA backend runs too.
+// The CPU backend: it owns the particle arrays and runs each phase of cuda/phases/ with the
+// OpenMP launcher of parallel_for.h; the CUDA backend runs the same functors.
 #pragma once
 
-#include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 #include "engine/backend.h"
 #include "engine/counting_sort_grid_cpu.h"
 
 #include <chrono>
-#include <limits>
 
 namespace dfpbf {
 
 class CpuBackend final : public Backend {
  public:
+  CpuBackend(const EngineConfig& config, const FluidState& fluid, const BoundarySet& boundary);
+  // The container's boundary at rest, prepared here (prepare_boundary): for tests.
   CpuBackend(const EngineConfig& config, const std::vector<Vec3>& fluid_x, const std::vector<Vec3>& fluid_v,
              const std::vector<Vec3>& boundary_x);
 
   std::string name() const override;
   uint32_t fluid_count() const override { return static_cast<uint32_t>(x_.size()); }
-  uint32_t boundary_count() const override { return static_cast<uint32_t>(bx_.size()); }
+  uint32_t boundary_count() const override { return static_cast<uint32_t>(boundary_.x.size()); }
 
   void predict(float dt) override;
   ParticleFault build_neighbourhoods() override;
@@ -31,6 +31,9 @@ class CpuBackend final : public Backend {
   void apply_viscosity(float dt, float nu) override;
   void apply_wind(const WindStep& wind) override;
   double velocity_iteration(float dt, float omega) override;
+  void accumulate_body_impulses(float dt) override;
+  std::vector<BodyImpulse> take_body_impulses() override;
+  void set_boundary(const BoundarySet& boundary) override { boundary_ = boundary; }
   FinishResult finish_step() override;
   BoundReport take_bound_report(bool with_particle) override;
   double max_speed() override;
@@ -40,7 +43,7 @@ class CpuBackend final : public Backend {
   std::array<double, kPhaseCount> take_phase_times() override;
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override;
-  void download_densities(std::vector<float>& density_ratio) override;
+  void download_densities(std::vector<float>& density_ratio) override { density_ratio = density_; }
   double time_bare_neighbour_pass(int repeats) override;
   void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                 std::vector<uint32_t>& boundary_offsets,
@@ -60,44 +63,46 @@ class CpuBackend final : public Backend {
   const std::vector<float>& lambdas() const { return lambda_; }
   const std::vector<float>& densities() const { return density_; }
   const std::vector<float>& divergences() const { return divergence_; }
-  const std::vector<Vec3>& boundary_positions() const { return bx_; }
-  const std::vector<float>& boundary_volumes() const { return bvol_; }
+  const std::vector<Vec3>& boundary_positions() const { return boundary_.x; }
+  const BoundarySet& boundary() const { return boundary_; }
+  const std::vector<float>& boundary_volumes() const { return boundary_.volume; }
   const std::vector<uint32_t>& fluid_neighbour_offsets() const { return fluid_offsets_; }
   const std::vector<uint32_t>& fluid_neighbour_indices() const { return fluid_indices_; }
   const std::vector<uint32_t>& boundary_neighbour_offsets() const { return boundary_offsets_; }
   const std::vector<uint32_t>& boundary_neighbour_indices() const { return boundary_indices_; }
-  const GridGeometry& grid_geometry() const { return geometry_; }
+  const GridGeometry& grid_geometry() const { return config_.grid; }
 
  private:
   Neighbourhood neighbourhood() const;
-  void apply_delta(std::vector<Vec3>& target, float scale);
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega);
+  ParticleFault fault_at(uint32_t k, const std::vector<Vec3>& positions) const;
+  template <class T>
+  void reorder(std::vector<T>& a, std::vector<T>& scratch);
 
   EngineConfig config_;
-  GridGeometry geometry_;
   CountingSortGridCpu fluid_grid_;
   // Fluid particles, in grid order after the first build_neighbourhoods().
   std::vector<Vec3> x_, xp_, v_, delta_;
   std::vector<uint32_t> id_;
   std::vector<float> alpha_, lambda_, density_, divergence_;
   // Warm start: the carried share of the last step's multipliers still unspent, and the sum of
-  // this step's applied multipliers (carried share included), both in grid order.
+  // this step's applied multipliers (carried share included), both in grid order; empty when off.
   std::vector<float> carried_, multiplier_sum_;
+  // Forces on bodies (config.collect_body_forces): the multipliers as applied, summed over the
+  // sub-step, and the impulses since the last take.
+  std::vector<float> lambda_sum_, velocity_lambda_sum_;
+  std::vector<BodyImpulse> impulses_;
   std::vector<float> scratch_float_;
-  std::vector<Vec3> scratch_vec_;
+  std::vector<Vec3> scratch_vec_, scratch_vec2_;
   std::vector<uint32_t> scratch_id_;
-  // Boundary particles, sorted into grid order once.
-  std::vector<Vec3> bx_;
-  std::vector<float> bvol_;
-  std::vector<uint32_t> boundary_cell_start_;
+  BoundarySet boundary_;
   // Neighbour sets of the step (compressed rows).
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
-  std::vector<uint32_t> fluid_count_, boundary_count_;
 
   // The trust region's shortened corrections since the last report, and the lowest grid index
   // among them (grid order changes only between steps, so it names one particle).
   uint32_t bound_count_ = 0;
-  long bound_first_ = std::numeric_limits<long>::max();
+  uint32_t bound_first_ = 0xffffffffu;
 
   std::array<double, kPhaseCount> phase_ms_{};
   std::array<std::chrono::steady_clock::time_point, kPhaseCount> phase_start_{};

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/backend.h"
+#include "engine/cuda_tuning.h"
 
 #include <cstddef>
 #include <memory>
@@ -19,8 +20,9 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
 
 // Throws std::runtime_error (CUDA failures, too little device memory: how much was needed and
 // how much was free) when it cannot run.
-std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const std::vector<Vec3>& fluid_x,
-                                           const std::vector<Vec3>& fluid_v, const std::vector<Vec3>& boundary_x,
-                                           int device = 0);
+// The boundary comes prepared (boundary_set.h) and the tuning read (cuda_tuning.h): the CUDA
+// files take both as plain structs.
+std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const FluidState& fluid,
+                                           const BoundarySet& boundary, const CudaTuning& tuning, int device = 0);
 
 }  // namespace dfpbf

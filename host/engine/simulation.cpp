@@ -1,6 +1,8 @@
 #include "engine/simulation.h"
 
+#include "engine/counting_sort_grid_cpu.h"
 #include "engine/lattice_volume.h"
+#include "engine/point_conversion.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,12 +10,6 @@
 #include <cstdio>
 
 namespace dfpbf {
-
-namespace {
-Vec3 to_vec3(const glm::dvec3& v) {
-  return Vec3{static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
-}
-}  // namespace
 
 EngineConfig make_engine_config(const Scene& scene) {
   EngineConfig c{};
@@ -31,6 +27,8 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.container_min = to_vec3(scene.container.min);
   c.container_max = to_vec3(scene.container.max);
   c.domain_margin = c.kernel.h;
+  c.grid = make_solver_grid(c.container_min, c.container_max, c.kernel.h);
+  c.particle_mass = static_cast<float>(scene.rest_density) * c.fluid_volume;
   const Vec3 inset{c.particle_radius, c.particle_radius, c.particle_radius};
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
   c.warm_start = static_cast<float>(scene.solver.warm_start);
@@ -78,8 +76,14 @@ std::unique_ptr<TimeStepMethod> make_method(const Scene& scene, const MethodRegi
 }  // namespace
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<Backend> backend, const MethodRegistry& methods)
-    : scene_(scene), backend_(std::move(backend)), method_(make_method(scene, methods)), wind_(scene) {
+    : scene_(scene), backend_(std::move(backend)), method_(make_method(scene, methods)), wind_(scene),
+      config_(make_engine_config(scene)) {
   velocity_max_ = backend_->max_speed();
+}
+
+void Simulation::set_boundary_motion(std::unique_ptr<BoundaryMotion> motion, BoundaryInput boundary) {
+  motion_ = std::move(motion);
+  boundary_ = std::move(boundary);
 }
 
 long Simulation::planned_steps() const {
@@ -131,8 +135,16 @@ StepReport Simulation::step() {
   // The wind's pulse window and noise draw are the whole step's (Algorithm A3 counts steps).
   const std::optional<WindStep> wind = wind_.at(step_, time_, r.dt);
   r.wind = wind.has_value();
+  if (motion_ && motion_->update(time_, r.dt, body_forces_, boundary_))
+    backend_->set_boundary(prepare_boundary(config_, boundary_));
   const double dt_sub = r.dt / r.substeps;
   for (int k = 0; k < r.substeps; ++k) substep(dt_sub, wind, r);
+  body_forces_.clear();
+  for (const BodyImpulse& j : backend_->take_body_impulses()) {
+    BodyForce f;
+    for (int a = 0; a < 3; ++a) f.force[a] = j.impulse[a] / r.dt, f.torque[a] = j.moment[a] / r.dt;
+    body_forces_.push_back(f);
+  }
   ++step_;
   r.ms = backend_->take_phase_times();
   r.ms_total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/backend.h"
+#include "engine/boundary_set.h"
 #include "engine/method_registry.h"
 #include "engine/time_step_method.h"
 #include "engine/step_report.h"
@@ -24,6 +25,19 @@ class SimulationError : public std::runtime_error {
 
 EngineConfig make_engine_config(const Scene& scene);
 
+// The update hook of a moving boundary (docs/architecture.md): asked before every step. The
+// rigid bodies of the scenes with bodies move their boundary particles here; the static
+// container needs none.
+class BoundaryMotion {
+ public:
+  virtual ~BoundaryMotion() = default;
+  // The step from `time` to `time + dt` is about to run, and `last` holds the fluid's force on
+  // each body over the step before (zeros where forces are not collected). Move `boundary`
+  // (positions and velocities; same particles and bodies) and return true, or return false when
+  // nothing moved.
+  virtual bool update(double time, double dt, const std::vector<BodyForce>& last, BoundaryInput& boundary) = 0;
+};
+
 class Simulation {
  public:
   // The scene's method comes from `methods`; throws std::invalid_argument when it is not there.
@@ -39,6 +53,12 @@ class Simulation {
   double time() const { return time_; }
   long steps_done() const { return step_; }
   const Scene& scene() const { return scene_; }
+  // The hook is asked before each step from now on; `boundary` is the boundary as the backend
+  // holds it now (for the container: the sampled boundary positions, at rest).
+  void set_boundary_motion(std::unique_ptr<BoundaryMotion> motion, BoundaryInput boundary);
+  // The fluid's force and torque on each body over the last step (boundary_reaction.cuh), where
+  // the backend collects them (EngineConfig::collect_body_forces); else empty.
+  const std::vector<BodyForce>& body_forces() const { return body_forces_; }
   Backend& backend() { return *backend_; }
   // The first step in which the density solver's trust region shortened a correction, with its
   // particle (correction_bound.cuh; the run logs it once); null while it never acted.
@@ -59,6 +79,10 @@ class Simulation {
   double time_ = 0.0;
   long step_ = 0;
   double velocity_max_ = 0.0;
+  std::unique_ptr<BoundaryMotion> motion_;
+  BoundaryInput boundary_;
+  EngineConfig config_;
+  std::vector<BodyForce> body_forces_;
   BoundReport first_bound_;
   long first_bound_step_ = 0;
 };

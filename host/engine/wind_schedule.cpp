@@ -1,5 +1,7 @@
 #include "engine/wind_schedule.h"
 
+#include "engine/point_conversion.h"
+
 #include <cmath>
 
 namespace dfpbf {
@@ -43,8 +45,7 @@ uint32_t wind_draw_seed(uint32_t scene_seed, uint64_t draw) {
 WindStep make_wind_step(const Scene& scene, uint32_t seed) {
   const WindSettings& w = scene.wind;
   WindStep s{};
-  s.horizontal = Vec3{static_cast<float>(w.velocity.x), static_cast<float>(w.velocity.y),
-                      static_cast<float>(w.velocity.z)};
+  s.horizontal = to_vec3(w.velocity);
   s.amplitude = static_cast<float>(w.amplitude);
   s.inverse_noise_scale = static_cast<float>(1.0 / w.noise_scale);
   s.seed = seed;

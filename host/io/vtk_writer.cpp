@@ -31,6 +31,11 @@ void put_be(std::vector<char>& out, int v) {
   std::memcpy(&u, &v, 4);
   put_be32(out, u);
 }
+void put_be(std::vector<char>& out, const Vec3& p) {
+  put_be(out, p.x);
+  put_be(out, p.y);
+  put_be(out, p.z);
+}
 void put_text(std::vector<char>& out, const std::string& s) { out.insert(out.end(), s.begin(), s.end()); }
 
 template <class T>
@@ -52,8 +57,8 @@ void put_scalars(std::vector<char>& out, const char* name, const char* type, con
 
 }  // namespace
 
-void write_vtk_particles(const std::string& path, const std::vector<std::array<float, 3>>& positions,
-                         const std::vector<std::array<float, 3>>& velocities,
+void write_vtk_particles(const std::string& path, const std::vector<Vec3>& positions,
+                         const std::vector<Vec3>& velocities,
                          const std::vector<float>& density_ratio, const std::vector<int>& ids) {
   const std::size_t n = positions.size();
   check_size(velocities, "velocities", n);
@@ -71,8 +76,7 @@ void write_vtk_particles(const std::string& path, const std::vector<std::array<f
                          (ids.empty() ? 0 : 4)));
   put_text(out, "# vtk DataFile Version 3.0\ndfpbf particles\nBINARY\nDATASET POLYDATA\n");
   put_text(out, "POINTS " + count + " float\n");
-  for (const auto& p : positions)
-    for (float c : p) put_be(out, c);
+  for (const Vec3& p : positions) put_be(out, p);
   out.push_back('\n');
   put_text(out, "VERTICES " + count + " " + std::to_string(2 * n) + "\n");
   for (std::size_t i = 0; i < n; ++i) {
@@ -85,14 +89,13 @@ void write_vtk_particles(const std::string& path, const std::vector<std::array<f
     put_text(out, "POINT_DATA " + count + "\n");
     if (!velocities.empty()) {
       put_text(out, "VECTORS velocity float\n");
-      for (const auto& v : velocities)
-        for (float c : v) put_be(out, c);
+      for (const Vec3& v : velocities) put_be(out, v);
       out.push_back('\n');
       std::vector<float> speed;
       speed.reserve(n);
       // In double, so the squares of large or tiny components neither overflow nor underflow.
-      for (const auto& v : velocities) {
-        const double x = v[0], y = v[1], z = v[2];
+      for (const Vec3& v : velocities) {
+        const double x = v.x, y = v.y, z = v.z;
         speed.push_back(static_cast<float>(std::sqrt(x * x + y * y + z * z)));
       }
       put_scalars(out, "speed", "float", speed);

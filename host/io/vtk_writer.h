@@ -1,7 +1,8 @@
 // Particle snapshots as legacy VTK (version 3.0) binary POLYDATA, which ParaView opens as is.
 #pragma once
 
-#include <array>
+#include "cuda/core/vec3.cuh"
+
 #include <string>
 #include <vector>
 
@@ -12,8 +13,8 @@ namespace dfpbf {
 // SCALARS density_ratio, SCALARS id. A non-empty array whose size differs from positions
 // throws std::invalid_argument naming it. The file is written to path + ".partial" and
 // renamed to path on success; I/O failure throws std::runtime_error naming the path.
-void write_vtk_particles(const std::string& path, const std::vector<std::array<float, 3>>& positions,
-                         const std::vector<std::array<float, 3>>& velocities,
+void write_vtk_particles(const std::string& path, const std::vector<Vec3>& positions,
+                         const std::vector<Vec3>& velocities,
                          const std::vector<float>& density_ratio, const std::vector<int>& ids);
 
 }  // namespace dfpbf

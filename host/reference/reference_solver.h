@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstddef>
 #include <vector>
 
 namespace dfpbf::reference {
@@ -65,6 +66,22 @@ class ReferenceSolver {
   const std::vector<double>& divergence() const { return cv_; }        // C^v_i
   const std::vector<glm::dvec3>& boundary_positions() const { return xb_; }
   const std::vector<double>& boundary_volumes() const { return vb_; }
+  // v_b of the boundary particles, zero for the container (static: the positions never move);
+  // C^v of step 8.1 sees v_i - v_b. Keep one entry a boundary particle.
+  std::vector<glm::dvec3>& boundary_velocities() { return ub_; }
+  const std::vector<glm::dvec3>& boundary_velocities() const { return ub_; }
+  // The force (N) and the torque about the origin (N m) the fluid exerted on the boundary, all
+  // boundary particles one body, over the last step(): the reaction of what the boundary terms of
+  // eq. (12)/(13) and eq. (20)/(21) did to the fluid. Each position correction moved fluid
+  // particle i by f (1 + omega) lambda_i V_b grad W_ib for boundary neighbour b (f < 1 where the
+  // trust region shortened the whole correction), each velocity iteration changed v_i by
+  // (1 + omega) lambda^v_i V_b grad W_ib; with m = rho0 V the impulse on b is
+  //   J_b = -m (sum of the position changes) / dt_sub - m (sum of the velocity changes),
+  // summed over the step's sub-steps and iterations (the warm start's correction included), and
+  // F = sum_b J_b / dt of the whole step (with one sub-step: -m sum dx / dt^2 - m sum dv / dt),
+  // torque = sum_b x_b x J_b / dt. Zero before the first step.
+  glm::dvec3 boundary_force() const { return force_; }
+  glm::dvec3 boundary_torque() const { return torque_; }
   const std::vector<std::vector<int>>& fluid_neighbours() const { return nf_; }
   const std::vector<std::vector<int>>& boundary_neighbours() const { return nb_; }
   double fluid_volume() const { return volume_; }
@@ -81,17 +98,38 @@ class ReferenceSolver {
 
  private:
   Scene scene_;
+  // Set-up (reference_setup.cpp).
+  void init_particle_arrays();
+  void init_lattice_constants();                   // volume_, epsilon_, lattice_alpha_magnitude_
   double calibrate_boundary_volume_scale() const;  // needs h_ and volume_ set
+  void init_boundary_volumes();                    // gamma_ and vb_
   // eq. (12) for the given multipliers (s_corr where the scene asks for it), and eq. (13) with
   // the container clamp: x*_i += (1 + omega) dx_i.
   void apply_position_correction(const std::vector<double>& lambda, bool use_scorr);
+  // The boundary's part of fluid particle i's correction for the multiplier lambda (eqs. 12 and
+  // 20): push = sum_b V_b lambda grad W_ib, each term also added to `sum` in turn (the order of
+  // the equations' sums), and its moment sum_b x_b x (V_b lambda grad W_ib) about the origin.
+  struct BoundaryPush {
+    glm::dvec3 push{0.0}, moment{0.0};
+  };
+  BoundaryPush boundary_push(std::size_t i, double lambda, glm::dvec3& sum) const;
+  // Adds the reaction of what the boundary did to one fluid particle (p times `scale`) to this
+  // step's impulse on the boundary.
+  void add_boundary_reaction(const BoundaryPush& p, double scale);
+  // The step driver (reference_solver.cpp).
   void substep(long step_number, const PulseCounter::Blow& blow, ReferenceStepReport& report);
+  void predict();                                           // step 1
+  void solve_density(ReferenceStepReport& report);          // step 4's loop
+  void solve_velocity(ReferenceStepReport& report);         // step 8's loop
+  void check_state(long step_number) const;                 // the checks after step 9
 
   double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
   double lattice_alpha_magnitude_ = 0.0;  // 1 / (D0 + eps): the lambda unit of s_corr
   long step_ = 0;
   long bounded_corrections_ = 0;
-  std::vector<glm::dvec3> x_, xp_, v_, xb_;
+  std::vector<glm::dvec3> x_, xp_, v_, xb_, ub_;
+  glm::dvec3 impulse_{0.0}, angular_impulse_{0.0};  // on the boundary, this step so far
+  glm::dvec3 force_{0.0}, torque_{0.0};             // of the last step
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
   std::vector<double> carried_, multiplier_sum_;  // the warm start's, by particle
   std::vector<std::vector<int>> nf_, nb_;

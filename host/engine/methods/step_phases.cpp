@@ -82,6 +82,7 @@ void solve_divergence(SubstepContext& c, const SolverSettings& s) {
 
 void finish_substep(SubstepContext& c) {
   FinishResult f;
+  c.backend.accumulate_body_impulses(static_cast<float>(c.dt));
   {
     PhaseScope t(c.backend, Phase::finish);
     f = c.backend.finish_step();

@@ -33,7 +33,8 @@ void solve_density(SubstepContext& c, const SolverSettings& s, const DensityPara
 void update_velocities(SubstepContext& c, const SolverSettings& s);
 // A4 line 11, Algorithm A2 under its stop rule (solver.divergence_error and the bounds).
 void solve_divergence(SubstepContext& c, const SolverSettings& s);
-// Step 9: x = x*, the largest speed, the NaN and escape checks.
+// Step 9: the fluid's impulse on the bodies where it is collected (boundary_reaction.cuh), then
+// x = x*, the largest speed, the NaN and escape checks.
 void finish_substep(SubstepContext& c);
 
 }  // namespace dfpbf

@@ -1,0 +1,72 @@
+// The neighbour sets of a step (A4 line 5) as compressed rows, built by two phases: count each
+// particle's neighbours into its offset slot (scanned afterwards), then fill the rows in the
+// grid's scan order, so the rows do not depend on the number of threads. Plus the bare pass
+// and the boundary volumes, which walk the grid directly.
+#pragma once
+
+#include "cuda/core/host_device.cuh"
+#include "cuda/physics/bare_neighbour_pass.cuh"
+#include "cuda/physics/boundary_volume.cuh"
+#include "cuda/physics/grid_cell.cuh"
+
+#include <cstdint>
+
+namespace dfpbf {
+
+// Run over n + 1 particles: slot n gets 0, so that the exclusive scan's last value is the total.
+struct CountNeighboursPhase {
+  GridView fluid, boundary;
+  uint32_t n;
+  float h2;
+  uint32_t* fluid_count;
+  uint32_t* boundary_count;
+  DFPBF_HD void operator()(uint32_t i) const {
+    if (i == n) {
+      fluid_count[n] = 0;
+      boundary_count[n] = 0;
+      return;
+    }
+    const Vec3 p = fluid.x[i];
+    uint32_t cf = 0, cb = 0;
+    for_each_point_near(fluid, p, h2, [&](uint32_t j) { cf += (j != i); });
+    for_each_point_near(boundary, p, h2, [&](uint32_t) { ++cb; });
+    fluid_count[i] = cf;
+    boundary_count[i] = cb;
+  }
+};
+
+struct FillNeighboursPhase {
+  GridView fluid, boundary;
+  float h2;
+  const uint32_t* fluid_offsets;
+  uint32_t* fluid_indices;
+  const uint32_t* boundary_offsets;
+  uint32_t* boundary_indices;
+  DFPBF_HD void operator()(uint32_t i) const {
+    const Vec3 p = fluid.x[i];
+    uint32_t kf = fluid_offsets[i], kb = boundary_offsets[i];
+    for_each_point_near(fluid, p, h2, [&](uint32_t j) {
+      if (j != i) fluid_indices[kf++] = j;
+    });
+    for_each_point_near(boundary, p, h2, [&](uint32_t b) { boundary_indices[kb++] = b; });
+  }
+};
+
+// Benchmarks: the least any solver iteration can cost (bare_neighbour_pass.cuh).
+struct BareNeighbourPhase {
+  GridView fluid;
+  SphKernel kernel;
+  float* out;
+  DFPBF_HD void operator()(uint32_t i) const { out[i] = bare_neighbour_sum(i, fluid, kernel); }
+};
+
+// gamma / sum_k W_bk (boundary_volume.cuh, docs/physics.md "Boundary volume").
+struct BoundaryVolumePhase {
+  GridView boundary;
+  SphKernel kernel;
+  float gamma;
+  float* volume;
+  DFPBF_HD void operator()(uint32_t b) const { volume[b] = gamma * boundary_volume(b, boundary, kernel); }
+};
+
+}  // namespace dfpbf

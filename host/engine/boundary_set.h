@@ -1,0 +1,22 @@
+// Prepares the boundary particles for both backends, once (backend.h, BoundarySet): sorts them
+// into the solver grid's cell order and weighs them (Akinci et al. 2012 volumes, scaled by
+// gamma). A moving body's update hook prepares the set again from its new positions.
+#pragma once
+
+#include "engine/backend.h"
+
+#include <vector>
+
+namespace dfpbf {
+
+struct BoundaryInput {
+  std::vector<Vec3> x;
+  std::vector<Vec3> v;          // empty: at rest
+  std::vector<uint32_t> body;   // empty: all the container's (body 0)
+};
+
+// Throws std::runtime_error when a particle lies outside the grid (a broken scene: the sampler
+// puts boundary particles on the container).
+BoundarySet prepare_boundary(const EngineConfig& config, const BoundaryInput& input);
+
+}  // namespace dfpbf

@@ -1,0 +1,168 @@
+// The reference's constant-density solver: steps 3 and 4 of docs/physics.md (Algorithm A1,
+// eqs. 5, 7, 11-13), with the reaction of the boundary's part of each position correction
+// measured for boundary_force().
+#include "reference/reference_methods.h"
+#include "reference/reference_solver.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace dfpbf::reference {
+
+// Step 3, eq. (11): alpha_i = -1 / (|sum_j V grad W_ij + sum_b V_b grad W_ib|^2
+//                                   + sum_j |V grad W_ij|^2 + eps),
+// the boundary only in the first sum (boundary particles are not moved by the solver, so they
+// have no gradient term of their own).
+void ReferenceSolver::compute_alpha() {
+  const std::size_t n = xp_.size();
+  alpha_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    glm::dvec3 sum_grad(0.0);
+    double sum_sq = 0.0;
+    for (int j : nf_[i]) {
+      const glm::dvec3 g = volume_ * kernel_gradient(xp_[i] - xp_[j]);
+      sum_grad += g;
+      sum_sq += glm::dot(g, g);
+    }
+    for (int b : nb_[i]) sum_grad += vb_[b] * kernel_gradient(xp_[i] - xb_[b]);
+    alpha_[i] = -1.0 / (glm::dot(sum_grad, sum_grad) + sum_sq + epsilon_);
+  }
+}
+
+// Step 4.0, the warm start (not in the paper; docs/physics.md): this step carries
+// theta times the last step's summed multipliers and applies their correction once.
+void ReferenceSolver::start_density_solve() {
+  const double theta = scene_.solver.warm_start;
+  for (std::size_t i = 0; i < carried_.size(); ++i) {
+    carried_[i] = theta * multiplier_sum_[i];
+    multiplier_sum_[i] = carried_[i];
+  }
+  if (theta > 0.0) apply_position_correction(carried_, false);
+}
+
+// Step 4.1-4.6: one iteration of the constant-density solver (Algorithm A1 lines 4-12).
+double ReferenceSolver::density_iteration() {
+  const std::size_t n = xp_.size();
+  const ReferenceMethod& method = reference_method(scene_.solver.method);
+  const bool equality = method.equality;
+  const bool pbf_family = method.alpha_every_iteration;
+
+  // 4.1: rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib (eq. 5); C_i = rho_i/rho0 - 1
+  // (eq. 7). rho_ keeps rho/rho0 for the viscosity of step 6.
+  rho_.assign(n, 0.0);
+  std::vector<double> c(n, 0.0);
+  const double w0 = kernel(glm::dvec3(0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    double rho = volume_ * w0;
+    for (int j : nf_[i]) rho += volume_ * kernel(xp_[i] - xp_[j]);
+    for (int b : nb_[i]) rho += vb_[b] * kernel(xp_[i] - xb_[b]);
+    rho_[i] = rho;
+    c[i] = rho - 1.0;
+  }
+
+  // 4.2: the PBF family recomputes the gradient denominator at the current x* (Macklin & Mueller).
+  if (pbf_family) compute_alpha();
+
+  // 4.3: lambda_i = C_i alpha_i (eq. 11); the inequality constraint C_i <= 0 (eq. 7) of every
+  // method but pbf_equality corrects only compressed particles (for PBF: C clamped at zero);
+  // pbf_equality corrects every C_i.
+  // 4.4: err_k = (1/N) sum_i max(C_i, 0).
+  lambda_.assign(n, 0.0);
+  double err_sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (equality || c[i] > 0.0) lambda_[i] = c[i] * alpha_[i];
+    // Warm start (4.0): an expanded particle gives back what it still carries of the last
+    // step's push, up to C_i alpha_i (> 0), which the inequality constraint alone never would.
+    if (!equality && c[i] < 0.0 && carried_[i] < 0.0) {
+      const double given = std::min(c[i] * alpha_[i], -carried_[i]);
+      carried_[i] += given;
+      lambda_[i] += given;
+    }
+    multiplier_sum_[i] += lambda_[i];
+    err_sum += std::max(c[i], 0.0);
+  }
+  const double err = n > 0 ? err_sum / static_cast<double>(n) : 0.0;
+
+  apply_position_correction(lambda_, pbf_family && scene_.solver.scorr_k > 0.0);
+  return err;
+}
+
+void ReferenceSolver::apply_position_correction(const std::vector<double>& lambda, bool use_scorr) {
+  const std::size_t n = xp_.size();
+  // 4.5: dx_i = sum_j V (lambda_i + lambda_j + s_ij) grad W_ij + sum_b V_b lambda_i grad W_ib
+  // (eq. 12), with Macklin's s_corr = -k (W_ij / W(dq h))^n / (D0 + eps) for the PBF family when
+  // k > 0 (in the units of lambda). All from the same positions (Jacobi) ...
+  const double scorr_k = scene_.solver.scorr_k * lattice_alpha_magnitude_;
+  const double w_dq = kernel(glm::dvec3(scene_.solver.scorr_dq * h_, 0.0, 0.0));
+  if (use_scorr && !(w_dq > 0.0)) {
+    throw std::runtime_error("reference solver: solver.scorr_dq puts W(dq h) at zero; s_corr "
+                             "needs 0 <= dq < 1");
+  }
+  std::vector<glm::dvec3> dx(n, glm::dvec3(0.0));
+  std::vector<BoundaryPush> pushed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    glm::dvec3 d(0.0);
+    for (int j : nf_[i]) {
+      const glm::dvec3 xij = xp_[i] - xp_[j];
+      double s = 0.0;
+      if (use_scorr) s = -scorr_k * std::pow(kernel(xij) / w_dq, scene_.solver.scorr_n);
+      d += volume_ * (lambda[i] + lambda[j] + s) * kernel_gradient(xij);
+    }
+    pushed[i] = boundary_push(i, lambda[i], d);
+    dx[i] = d;
+  }
+  // 4.6: ... then all applied with the relaxation of eq. (13): x*_i += (1 + omega) dx_i, each
+  // shortened to at most max_correction particle radii (the trust region, docs/physics.md).
+  // The boundary's reaction: -m times the boundary part of the move, over dt, is its impulse.
+  const double relax = 1.0 + scene_.solver.omega;
+  const double bound = scene_.solver.max_correction * scene_.particle_radius;
+  for (std::size_t i = 0; i < n; ++i) {
+    glm::dvec3 step = relax * dx[i];
+    double shortened = 1.0;
+    const double len = glm::length(step);
+    if (bound > 0.0 && len > bound) {
+      shortened = bound / len;
+      step *= shortened;
+      ++bounded_corrections_;
+    }
+    xp_[i] += step;
+    add_boundary_reaction(pushed[i], relax * shortened / dt_);
+  }
+  // Collision response with the container (docs/physics.md step 4.6): each coordinate kept
+  // within [min + r, max - r].
+  if (scene_.clamp_to_container) {
+    const double r = scene_.particle_radius;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const double lo = scene_.container.min[a] + r, hi = scene_.container.max[a] - r;
+        xp_[i][a] = std::min(std::max(xp_[i][a], lo), hi);
+      }
+    }
+  }
+}
+
+ReferenceSolver::BoundaryPush ReferenceSolver::boundary_push(std::size_t i, double lambda,
+                                                             glm::dvec3& sum) const {
+  BoundaryPush p;
+  for (int b : nb_[i]) {
+    const glm::dvec3 term = vb_[b] * lambda * kernel_gradient(xp_[i] - xb_[b]);
+    sum += term;
+    p.push += term;
+    p.moment += glm::cross(xb_[b], term);
+  }
+  return p;
+}
+
+// What moved fluid particle i by `scale` times push (a velocity change when scale has no 1/dt)
+// pushes the boundary back with momentum -m scale push, m = rho0 V.
+void ReferenceSolver::add_boundary_reaction(const BoundaryPush& p, double scale) {
+  const double m = scene_.rest_density * volume_;
+  impulse_ -= m * scale * p.push;
+  angular_impulse_ -= m * scale * p.moment;
+}
+
+}  // namespace dfpbf::reference
