@@ -19,9 +19,12 @@ new=build-gpu/dfpbf old=build-gpu-base/dfpbf
 [ -x "$new" ] || { echo "gpu-before-after: $new is missing: run tools/gpu-check.sh build first" >&2; exit 2; }
 [ -f "$base_src/CMakeLists.txt" ] || { echo "gpu-before-after: $base_src is not a dfpbf source tree" >&2; exit 2; }
 
+# The carried packages (GLM, nlohmann-json, CLI11), unpacked as tools/gpu-check.sh does.
+mkdir -p .deps/root
+for f in .deps/debs/*.deb; do dpkg -x "$f" .deps/root; done
 t0=$(date +%s)
 if cmake -S "$base_src" -B build-gpu-base -DCMAKE_BUILD_TYPE=Release -DDFPBF_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-     -DDFPBF_BUILD_TESTS=OFF -DDFPBF_RENDER=OFF >"$dir/configure.log" 2>&1 &&
+     -DDFPBF_BUILD_TESTS=OFF -DDFPBF_RENDER=OFF -DCMAKE_PREFIX_PATH="$PWD/.deps/root/usr" >"$dir/configure.log" 2>&1 &&
    cmake --build build-gpu-base -j"$(nproc)" --target dfpbf >"$dir/build.log" 2>&1; then
   note "before-after: $label built ($(( $(date +%s) - t0 )) s)"
 else
