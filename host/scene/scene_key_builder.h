@@ -70,16 +70,24 @@ class Declare {
     return s_.keys.back();
   }
 
-  template <class Get>
-  Key<T>& number(const std::string& name, Get get, Rule rule, std::string doc) {
-    Key<T>& k = add(name, "number", rule.expect, std::move(doc));
-    k.read = [get, rule](const json& v, T& t, const KeyState&) -> std::optional<Refusal> {
-      if (!finite_number(v) || !rule.ok(v.get<double>())) return Refusal{rule.expect, ""};
-      std::invoke(get, t) = v.get<double>();
+  // A key whose JSON value is taken as it is (a V) once `fits` accepts it, and written back so.
+  template <class V, class Get, class Fits>
+  Key<T>& plain(const std::string& name, std::string type, const std::string& expect, Get get, Fits fits,
+                std::string doc) {
+    Key<T>& k = add(name, std::move(type), expect, std::move(doc));
+    k.read = [get, expect, fits](const json& v, T& t, const KeyState&) -> std::optional<Refusal> {
+      if (!fits(v)) return Refusal{expect, ""};
+      std::invoke(get, t) = v.get<V>();
       return std::nullopt;
     };
     k.write = [get](const T& t) { return ordered_json(std::invoke(get, t)); };
     return k;
+  }
+
+  template <class Get>
+  Key<T>& number(const std::string& name, Get get, Rule rule, std::string doc) {
+    return plain<double>(name, "number", rule.expect, get,
+                         [rule](const json& v) { return finite_number(v) && rule.ok(v.get<double>()); }, std::move(doc));
   }
 
   // An integer in [lo, hi]; `expect` "" says "an integer >= lo".
@@ -117,28 +125,31 @@ class Declare {
     return k;
   }
 
+  // A number key that may not exceed the section's key `other` (read before it): a larger value
+  // is refused, naming the other key's value and `why`, and the member keeps its former value.
+  static void at_most(Key<T>& k, const std::string& other, double T::*member, double T::*bound,
+                      const std::string& other_path, const std::string& why = "") {
+    const auto plain = k.read;
+    k.read = [=](const json& v, T& t, const KeyState& st) -> std::optional<Refusal> {
+      const double before = t.*member;
+      if (std::optional<Refusal> r = plain(v, t, st)) return r;
+      if (!st.ok(other) || !(t.*member > t.*bound)) return std::nullopt;
+      t.*member = before;
+      return Refusal{"a positive number <= " + other_path + " (" + loader::fmt(t.*bound) + ")" + why, ""};
+    };
+  }
+
   template <class Get>
   Key<T>& boolean(const std::string& name, Get get, std::string doc) {
-    Key<T>& k = add(name, "boolean", "true or false", std::move(doc));
-    k.read = [get](const json& v, T& t, const KeyState&) -> std::optional<Refusal> {
-      if (!v.is_boolean()) return Refusal{"true or false", ""};
-      std::invoke(get, t) = v.get<bool>();
-      return std::nullopt;
-    };
-    k.write = [get](const T& t) { return ordered_json(std::invoke(get, t)); };
-    return k;
+    return plain<bool>(name, "boolean", "true or false", get, [](const json& v) { return v.is_boolean(); },
+                       std::move(doc));
   }
 
   template <class Get>
   Key<T>& text(const std::string& name, Get get, std::string doc) {
-    Key<T>& k = add(name, "string", "a string", std::move(doc));
+    Key<T>& k = plain<std::string>(name, "string", "a string", get, [](const json& v) { return v.is_string(); },
+                                   std::move(doc));
     k.text = true;
-    k.read = [get](const json& v, T& t, const KeyState&) -> std::optional<Refusal> {
-      if (!v.is_string()) return Refusal{"a string", ""};
-      std::invoke(get, t) = v.get<std::string>();
-      return std::nullopt;
-    };
-    k.write = [get](const T& t) { return ordered_json(std::invoke(get, t)); };
     return k;
   }
 

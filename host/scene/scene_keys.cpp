@@ -267,16 +267,7 @@ void declare_dt_min(Declare<TimeSettings>& d) {
   k.allowed = "a positive number <= time.dt";
   k.fallback = "`" + shown_default(ordered_json(TimeSettings{}.dt_min)) + "`, or `dt` where `dt` is smaller";
   k.fill = [](TimeSettings& t, const KeyState&) { t.dt_min = std::min(TimeSettings{}.dt_min, t.dt); };
-  const auto plain = k.read;
-  k.read = [plain](const json& v, TimeSettings& t, const KeyState& s) -> std::optional<Refusal> {
-    const double before = t.dt_min;
-    if (std::optional<Refusal> r = plain(v, t, s)) return r;
-    if (s.ok("dt") && t.dt_min > t.dt) {
-      t.dt_min = before;
-      return Refusal{"a positive number <= time.dt (" + loader::fmt(t.dt) + ")", ""};
-    }
-    return std::nullopt;
-  };
+  Declare<TimeSettings>::at_most(k, "dt", &TimeSettings::dt_min, &TimeSettings::dt, "time.dt");
 }
 
 Section<TimeSettings> time_section() {

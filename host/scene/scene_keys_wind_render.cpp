@@ -109,18 +109,8 @@ Section<WindPulse> pulse_section() {
                                             "pw, s: the wind blows during the first pw seconds of every period; "
                                             "at most `period`"));
   width.group = "seconds";
-  const auto plain = width.read;
-  width.read = [plain](const json& v, WindPulse& p, const KeyState& st) -> std::optional<Refusal> {
-    const double before = p.width;
-    if (std::optional<Refusal> r = plain(v, p, st)) return r;
-    if (st.ok("period") && p.width > p.period) {
-      p.width = before;
-      return Refusal{"a positive number <= wind.pulse.period (" + loader::fmt(p.period) +
-                         "): a pulse cannot be longer than its period",
-                     ""};
-    }
-    return std::nullopt;
-  };
+  Declare<WindPulse>::at_most(width, "period", &WindPulse::width, &WindPulse::period, "wind.pulse.period",
+                              ": a pulse cannot be longer than its period");
   required(d.integer("a3_period", &WindPulse::a3_period, 1, INT_MAX,
                      "an integer >= 1 (pulse widths in one period, Algorithm A3's period)",
                      "Algorithm A3's `period`: the period as a number of pulse widths; with `a3_pulse_width`"))
