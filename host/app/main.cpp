@@ -1,5 +1,6 @@
 // dfpbf: divergence-free position based fluids for wind-driven waves (the command line).
 #include "app/commands.h"
+#include "engine/method_registry.h"
 #include "scene/scene_printer.h"
 
 #include <CLI/CLI.hpp>
@@ -15,7 +16,9 @@ void add_scene_options(CLI::App* cmd, SceneOptions& o, bool with_backend = true)
   cmd->add_option("scene", o.scene_path, "scene file (JSON, see docs/scenes.md)")->required();
   if (with_backend)
     cmd->add_option("--backend", o.backend, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  cmd->add_option("--method", o.method, "pbf, rpbf, dfpbf or rdfpbf (overrides solver.method)");
+  std::string methods;
+  for (const std::string& m : dfpbf::builtin_methods().names()) methods += (methods.empty() ? "" : ", ") + m;
+  cmd->add_option("--method", o.method, methods + " (overrides solver.method)");
   auto* steps = cmd->add_option("--steps", o.steps, "number of steps (overrides time.steps)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--duration", o.duration, "simulated seconds (overrides time.duration)")
       ->check(CLI::PositiveNumber)->excludes(steps);
