@@ -48,13 +48,16 @@ endif()
 # Scene description and sampling: the only code the engine and the reference share.
 add_library(dfpbf_scene STATIC
   host/scene/scene.cpp
+  host/scene/mesh.cpp
+  host/scene/surface_sampling.cpp
   host/scene/sampling.cpp
   host/scene/precision_bounds.cpp
   host/scene/scene_size.cpp
   host/scene/time_bounds.cpp
   host/scene/wind_settings.cpp)
 target_include_directories(dfpbf_scene PUBLIC host ${GLM_INCLUDE_DIR})
-target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json)
+find_package(tinyobjloader CONFIG REQUIRED)
+target_link_libraries(dfpbf_scene PUBLIC nlohmann_json::nlohmann_json PRIVATE tinyobjloader::tinyobjloader_double)
 
 # The independent double-precision reference.
 add_library(dfpbf_reference STATIC
