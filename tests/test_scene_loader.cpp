@@ -25,44 +25,8 @@ using dfpbf::SceneError;
 using dfpbf::SceneOverride;
 using json = nlohmann::json;
 
-const char* const kOrigin = "scenes/x.json";
-
-// A valid scene with every key spelled out; tests break one thing at a time.
-json base() {
-  return json::parse(R"({
-    "name": "x",
-    "description": "test scene",
-    "particle_radius": 0.025,
-    "rest_density": 1000,
-    "gravity": [0, 0, -9.81],
-    "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
-    "boundary": {"spacing": 1.0, "volume_scale": "calibrated", "clamp": true},
-    "fluid_blocks": [{"min": [0, 0, 0], "max": [0.5, 0.5, 0.5], "velocity": [0, 0, 0]}],
-    "solver": {
-      "method": "rdfpbf", "omega": "default", "density_error": 1e-4, "divergence_error": 1e-3,
-      "min_density_iterations": 1, "max_density_iterations": 100,
-      "min_velocity_iterations": 1, "max_velocity_iterations": 100,
-      "epsilon": 1e-6, "kernel": "cubic", "viscosity": 1e-3,
-      "scorr_k": 0, "scorr_n": 4, "scorr_dq": 0.2
-    },
-    "time": {"mode": "fixed", "dt": 0.005, "cfl_factor": 1.0, "dt_min": 1e-4, "duration": 3.0, "steps": 0},
-    "output": {"vtk_every": 0}
-  })");
-}
-
-dfpbf::Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
-  return dfpbf::test::parse_scene_json(j, kOrigin, o);
-}
-
-void expect_error(const std::function<void()>& f, const std::vector<std::string>& parts,
-                  const std::string& origin = kOrigin) {
-  dfpbf::test::expect_scene_error(f, parts, origin);
-}
-
-void expect_json_error(const json& j, const std::vector<std::string>& parts,
-                       const std::vector<SceneOverride>& o = {}) {
-  expect_error([&] { parse(j, o); }, parts);
-}
+// The file name, base scene and error checks every loader test uses (scene_test_support.h).
+using namespace dfpbf::test::scene_file;
 
 TEST(SceneEnums, NamesAndProperties) {
   EXPECT_STREQ(dfpbf::to_string(dfpbf::KernelKind::cubic), "cubic");
