@@ -7,6 +7,7 @@
 #include "engine/point_conversion.h"
 #include "engine/simulation.h"
 #include "reference/reference_methods.h"
+#include "reference/reference_solver.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
 
@@ -97,5 +98,14 @@ inline DensityParams density_params_of(const Scene& s, float omega) {
   return p;
 }
 inline float alpha_epsilon_of(const Scene& s) { return density_params_of(s, 0.0f).epsilon; }
+
+// x* = x + dt v, computed once in float and given to both engine and reference, so that the
+// phases that follow start from bit-equal predicted positions.
+inline void give_both_the_same_prediction(CpuBackend& eng, reference::ReferenceSolver& ref, float dt) {
+  std::vector<Vec3> xp(eng.positions().size());
+  for (std::size_t i = 0; i < xp.size(); ++i) xp[i] = eng.positions()[i] + dt * eng.velocities()[i];
+  eng.predicted_positions() = xp;
+  ref.predicted_positions() = to_dvec3s(xp);
+}
 
 }  // namespace dfpbf::test

@@ -225,11 +225,7 @@ TEST_P(EnginePhasesVsReference, EveryPhaseMatches) {
   auto eng = test::make_cpu_backend(scene, st);
   reference::ReferenceSolver ref(scene, st);
   ref.set_dt(dt);
-  // x* = x + dt v, computed once in float and given to both.
-  std::vector<Vec3> xp(n);
-  for (std::size_t i = 0; i < n; ++i) xp[i] = eng->positions()[i] + dt * eng->velocities()[i];
-  eng->predicted_positions() = xp;
-  ref.predicted_positions() = test::to_dvec3s(xp);
+  test::give_both_the_same_prediction(*eng, ref, dt);
 
   ASSERT_FALSE(eng->build_neighbourhoods().found);
   ref.find_neighbours();

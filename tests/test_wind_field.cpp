@@ -391,10 +391,7 @@ TEST(WindVsReference, WindPhaseMatchesOnRandomInputs) {
   reference::ReferenceSolver ref(scene, st);
   const float dt = 0.005f;
   ref.set_dt(dt);
-  std::vector<Vec3> xp(n);
-  for (std::size_t i = 0; i < n; ++i) xp[i] = eng->positions()[i] + dt * eng->velocities()[i];
-  eng->predicted_positions() = xp;
-  ref.predicted_positions() = test::to_dvec3s(xp);
+  test::give_both_the_same_prediction(*eng, ref, dt);
   ASSERT_FALSE(eng->build_neighbourhoods().found);
   ref.find_neighbours();
   eng->compute_alpha(test::alpha_epsilon_of(scene));
