@@ -49,6 +49,8 @@ endif()
 add_library(dfpbf_scene STATIC
   host/scene/scene.cpp
   host/scene/mesh.cpp
+  host/scene/mesh_properties.cpp
+  host/scene/body_sampling.cpp
   host/scene/surface_sampling.cpp
   host/scene/sampling.cpp
   host/scene/precision_bounds.cpp
@@ -68,6 +70,7 @@ add_library(dfpbf_reference STATIC
   host/reference/reference_density.cpp
   host/reference/reference_velocity.cpp
   host/reference/reference_wind.cpp
+  host/reference/reference_rigid_bodies.cpp
   host/reference/reference_methods.cpp)
 target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 
@@ -82,6 +85,8 @@ add_library(dfpbf_engine STATIC
   host/engine/cuda_tuning.cpp
   host/engine/backend_factory.cpp
   host/engine/boundary_set.cpp
+  host/engine/rigid_bodies.cpp
+  host/engine/rigid_contacts.cpp
   host/engine/method_registry.cpp
   host/engine/methods/step_phases.cpp
   host/engine/methods/pbf_method.cpp
@@ -93,7 +98,8 @@ if(DFPBF_HAVE_CUDA)
   # and the engine's factory creates it.
   target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
                                     cuda/solve_control.cu cuda/render_attributes.cu
-                                    cuda/perlin_noise_device.cu)
+                                    cuda/perlin_noise_device.cu cuda/body_impulse_sum.cu
+                                    cuda/rigid_boundary_device.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)
@@ -107,6 +113,7 @@ add_library(dfpbf_scene_loader STATIC
   host/scene/scene_loader.cpp
   host/scene/scene_keys.cpp
   host/scene/scene_keys_wind_render.cpp
+  host/scene/scene_keys_bodies.cpp
   host/scene/scene_diagnostics.cpp
   host/scene/scene_overrides.cpp
   host/scene/scene_reader.cpp
@@ -123,6 +130,7 @@ add_library(dfpbf_io STATIC
   host/io/frame_timings.cpp
   host/app/run_loop.cpp
   host/app/run_observers.cpp
+  host/app/bodies_observer.cpp
   host/app/progress.cpp)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_scene)
 target_link_libraries(dfpbf_io PUBLIC dfpbf_engine)

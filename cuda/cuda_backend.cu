@@ -6,6 +6,7 @@
 // once a step, and the output asked for.
 #include "engine/cuda_backend.h"
 
+#include "cuda/body_impulse_sum.cuh"
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/device_buffer.cuh"
 #include "cuda/counting_sort_grid.cuh"
@@ -16,6 +17,7 @@
 #include "cuda/phases/neighbour_row_phases.cuh"
 #include "cuda/phases/particle_update_phases.cuh"
 #include "cuda/render_attributes.cuh"
+#include "cuda/rigid_boundary_device.cuh"
 
 #include <cub/device/device_scan.cuh>
 
@@ -79,7 +81,20 @@ class CudaBackend final : public Backend {
     upload(boundary_cell_start_, b.cell_start);
     boundary_moving_ = b.moving;
     body_count_ = b.body_count;
-    impulses_.assign(body_count_, BodyImpulse{});
+    impulse_sum_.reset(body_count_, stream_);
+    if (body_count_ > 1) rigid_.keep_rest(boundary_arrays(), body_count_, stream_);
+  }
+
+  void set_body_poses(const std::vector<BodyPose>& poses) override {
+    if (poses.size() != body_count_)
+      throw std::invalid_argument("set_body_poses: " + std::to_string(poses.size()) + " poses for " +
+                                  std::to_string(body_count_) + " bodies");
+    if (body_count_ < 2) return;  // the container alone never moves
+    uint32_t outside = 0, body = 0;
+    if (!rigid_.move(config_.grid, poses, launch_, boundary_arrays(), stream_, &outside, &body))
+      throw std::runtime_error("boundary particle " + std::to_string(outside) + " of body " + std::to_string(body) +
+                               " left the grid");
+    boundary_moving_ = true;
   }
 
   void predict(float dt) override {
@@ -187,8 +202,10 @@ class CudaBackend final : public Backend {
   void accumulate_body_impulses(float dt) override;
   std::vector<BodyImpulse> take_body_impulses() override {
     if (!config_.collect_body_forces) return {};
-    std::vector<BodyImpulse> out = impulses_;
-    impulses_.assign(body_count_, BodyImpulse{});
+    const std::vector<double> sums = impulse_sum_.take(stream_);
+    std::vector<BodyImpulse> out(body_count_);
+    for (uint32_t b = 0; b < body_count_; ++b)
+      for (int a = 0; a < 3; ++a) out[b].impulse[a] = sums[6 * b + a], out[b].moment[a] = sums[6 * b + 3 + a];
     return out;
   }
 
@@ -273,6 +290,7 @@ class CudaBackend final : public Backend {
   };
 
   void check_fits(std::size_t boundary_particles) const;
+  DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_}; }
   void allocate_fluid(const FluidState& fluid);
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions);
 
@@ -370,7 +388,9 @@ class CudaBackend final : public Backend {
   DeviceBuffer<uint32_t> bbody_, boundary_cell_start_;
   bool boundary_moving_ = false;
   uint32_t body_count_ = 1;
-  std::vector<BodyImpulse> impulses_;
+  RigidBoundaryDevice rigid_;        // where bodies move (set_body_poses)
+  BodyImpulseSum impulse_sum_;       // the fluid's impulse on each body, on the device
+  DeviceBuffer<Vec3> impulse_, moment_;  // per fluid particle, for one body at a time
   DeviceBuffer<uint32_t> fluid_offsets_, boundary_offsets_, fluid_indices_, boundary_indices_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
@@ -412,6 +432,8 @@ void CudaBackend::allocate_fluid(const FluidState& fluid) {
   if (config_.collect_body_forces) {
     upload(lambda_sum_, std::vector<float>(n_, 0.0f));
     upload(velocity_lambda_sum_, std::vector<float>(n_, 0.0f));
+    impulse_.resize(n_);
+    moment_.resize(n_);
   }
   scratch_id_.resize(n_);
   fluid_offsets_.resize(n_ + 1);
@@ -434,28 +456,17 @@ ParticleFault CudaBackend::describe_fault(uint32_t slot, DeviceBuffer<Vec3>& pos
   return f;
 }
 
-// Each body's impulse as a sum over fluid particles in grid order, on the host in double (the
-// same bits every run; collected only where asked for, so the copies cost nothing otherwise).
+// Each body's impulse as a sum over fluid particles in grid order, in double on the device
+// (body_impulse_sum.cuh: a fixed tree, the same bits every run).
 void CudaBackend::accumulate_body_impulses(float dt) {
   if (!config_.collect_body_forces || n_ == 0) return;
-  DeviceBuffer<Vec3> impulse(n_), moment(n_);
-  std::vector<Vec3> hi, hm;
   for (uint32_t body = 0; body < body_count_; ++body) {
     launch_.each_lanes(n_,
                        BoundaryReactionPhase{neighbourhood(), bbody_.data(), body, lambda_sum_.data(),
                                              velocity_lambda_sum_.data(), config_.particle_mass, 1.0f / dt,
-                                             impulse.data(), moment.data()},
+                                             impulse_.data(), moment_.data()},
                        "boundary_reaction");
-    copy_back(impulse, n_, hi);
-    copy_back(moment, n_, hm);
-    BodyImpulse& b = impulses_[body];
-    for (uint32_t i = 0; i < n_; ++i) {
-      const float j[3] = {hi[i].x, hi[i].y, hi[i].z}, m[3] = {hm[i].x, hm[i].y, hm[i].z};
-      for (int a = 0; a < 3; ++a) {
-        b.impulse[a] += j[a];
-        b.moment[a] += m[a];
-      }
-    }
+    impulse_sum_.add(body, impulse_.data(), moment_.data(), n_, stream_);
   }
   DFPBF_CUDA_CHECK(cudaMemsetAsync(lambda_sum_.data(), 0, n_ * sizeof(float), stream_));
   DFPBF_CUDA_CHECK(cudaMemsetAsync(velocity_lambda_sum_.data(), 0, n_ * sizeof(float), stream_));
@@ -518,8 +529,8 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
-                      bound_.bytes() + sizeof(SolveControl);
-  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_}) total += b->bytes();
+                      bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes();
+  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &impulse_, &moment_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
                         &fluid_indices_, &boundary_indices_})
     total += b->bytes();

@@ -43,7 +43,8 @@ set_target_properties(dfpbf_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(DFPBF_SHADERS
   ${PROJECT_SOURCE_DIR}/shaders/points.vert ${PROJECT_SOURCE_DIR}/shaders/points.frag
   ${PROJECT_SOURCE_DIR}/shaders/lines.vert ${PROJECT_SOURCE_DIR}/shaders/lines.frag
-  ${PROJECT_SOURCE_DIR}/shaders/overlay.vert ${PROJECT_SOURCE_DIR}/shaders/overlay.frag)
+  ${PROJECT_SOURCE_DIR}/shaders/overlay.vert ${PROJECT_SOURCE_DIR}/shaders/overlay.frag
+  ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag)
 set(DFPBF_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/render/embedded_shaders.h)
 add_custom_command(
   OUTPUT ${DFPBF_SHADER_HEADER}
@@ -59,6 +60,8 @@ add_library(dfpbf_render STATIC
   egl_context.cpp
   gl_program.cpp
   point_renderer.cpp
+  mesh_normals.cpp
+  mesh_renderer.cpp
   png_writer.cpp
   png_queue.cpp
   overlay.cpp

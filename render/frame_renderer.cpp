@@ -1,5 +1,6 @@
 #include "render/frame_renderer.h"
 #include "render/egl_context.h"
+#include "render/mesh_renderer.h"
 #include "render/overlay.h"
 #include "render/png_writer.h"
 #include "render/point_renderer.h"
@@ -14,8 +15,9 @@
 namespace dfpbf::render {
 
 struct FrameRenderer::Impl {
-  EglContext context;  // first: the point renderer needs it current, and goes before it
+  EglContext context;  // first: made before the renderers, which need it current, and gone after them
   PointRenderer points;
+  MeshRenderer meshes;
 #if defined(DFPBF_RENDER_CUDA_SHARING)
   std::unique_ptr<CudaGlBuffer> shared;  // the particle buffer registered with CUDA
 #endif
@@ -63,6 +65,15 @@ void FrameRenderer::set_body_particles(const std::vector<Vec3>& positions, float
   impl_->points.upload_bodies(positions);
   body_radius_ = radius;
   body_colour_ = colour;
+}
+
+void FrameRenderer::set_meshes(std::vector<RenderMesh> meshes) {
+  impl_->context.make_current();
+  impl_->meshes.upload(meshes);
+}
+
+void FrameRenderer::set_mesh_transforms(const std::vector<ModelMatrix>& models) {
+  impl_->meshes.set_transforms(models);
 }
 
 void FrameRenderer::upload_particles(const std::vector<Vec3>& positions, const std::vector<float>& speed) {
@@ -151,7 +162,9 @@ void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container,
   style.speed_max = speed_max;
   style.body_radius = body_radius_;
   style.body_colour = body_colour_;
-  impl_->points.draw(camera_for(container), count, draw_container_ ? &container : nullptr, style);
+  const Camera camera = camera_for(container);
+  impl_->points.draw(camera, count, draw_container_ ? &container : nullptr, style,
+                     [&] { impl_->meshes.draw(camera, width_, height_); });
   if (overlay_) impl_->points.draw_overlay(overlay_triangles(width_, height_, speed_min_, speed_max, time_s_));
   impl_->points.end_frame();
 }

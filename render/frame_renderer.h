@@ -1,6 +1,6 @@
-// What the program sees of the renderer: a headless GL context, a frame size, particles in,
-// PNG out. No GL or CUDA types here. The context is current on the constructing thread:
-// create, render and write from that thread.
+// What the program sees of the renderer: a headless GL context, a frame size, particles (and
+// the rigid bodies' meshes) in, PNG out. No GL or CUDA types here. The context is current on
+// the constructing thread: create, render and write from that thread.
 //
 // Particles reach the GL vertex buffer one of two ways: uploaded from the host
 // (upload_particles, or the draw/render forms that take vectors), or written there by CUDA
@@ -11,6 +11,7 @@
 #include "render/camera.h"
 #include "render/colour_map.h"
 #include "render/render_error.h"
+#include "render/render_mesh.h"
 
 #include <array>
 #include <cstdint>
@@ -51,6 +52,15 @@ class FrameRenderer {
   // Body particles (the container's boundary samples, rigid bodies as their particles): drawn
   // with every frame in one colour (kBodyColour unless given), radius in m; empty: none.
   void set_body_particles(const std::vector<Vec3>& positions, float radius, Rgb colour = kBodyColour);
+
+  // Rigid bodies as shaded triangle meshes (render/render_mesh.h), drawn with every frame,
+  // depth-tested against the particles (each hides the other where it is nearer). set_meshes
+  // uploads them once and replaces any before (empty: none); their model matrices start as the
+  // identity. Throws RenderError, the meshes before kept, when a mesh's indices are bad.
+  void set_meshes(std::vector<RenderMesh> meshes);
+  // One model matrix a mesh, in set_meshes' order, used by every following draw until changed;
+  // throws RenderError when the count is not the meshes'.
+  void set_mesh_transforms(const std::vector<ModelMatrix>& models);
 
   // Whether frames carry the overlay (render/overlay.h: the colour bar in m/s along the right
   // edge, the simulated time top left; default true), and the time it shows.

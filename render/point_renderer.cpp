@@ -1,11 +1,12 @@
 #include "render/point_renderer.h"
+#include "render/camera_matrices.h"
 #include "render/colour_map.h"
 #include "render/embedded_shaders.h"
 #include "render/gl_program.h"
+#include "render/lighting.h"
 #include "render/render_error.h"
 
 #include <glad/gl.h>
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -64,8 +65,6 @@ GLuint make_point_vao(GLuint& vbo) {
   glEnableVertexAttribArray(0);
   return vao;
 }
-
-glm::vec3 to_glm(const Vec3& p) { return glm::vec3(p.x, p.y, p.z); }
 
 double query_ms(GLuint q) {
   GLuint64 ns = 0;
@@ -215,6 +214,7 @@ void PointRenderer::draw_points(unsigned vao, std::size_t count, float radius, c
   glUniform1f(g.points.uniform("u_radius"), radius);
   glUniform1f(g.points.uniform("u_viewport_height"), static_cast<float>(height_));
   glUniform2f(g.points.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
+  glUniform3fv(g.points.uniform("u_light"), 1, kLightTowardsView.data());
   glUniform1f(g.points.uniform("u_speed_min"), style.speed_min);
   glUniform1f(g.points.uniform("u_speed_max"), style.speed_max);
   glUniform3fv(g.points.uniform("u_stops"), kColourStops, colour_stops()[0].data());
@@ -226,16 +226,13 @@ void PointRenderer::draw_points(unsigned vao, std::size_t count, float radius, c
 }
 
 void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const RenderBox* container,
-                         const ParticleStyle& style) {
+                         const ParticleStyle& style, const std::function<void()>& draw_solids) {
   Gl& g = *gl_;
   if (particle_count > g.capacity)
     throw RenderError("render: " + std::to_string(particle_count) + " particles asked for, the vertex buffer holds " +
                       std::to_string(g.capacity));
-  g.view = glm::lookAt(to_glm(camera.eye), to_glm(camera.target), to_glm(camera.up));
-  g.proj = glm::perspective(glm::radians(camera.fov_y_deg), static_cast<float>(width_) / height_, camera.near_plane,
-                            camera.far_plane);
-  const glm::mat4& view = g.view;
-  const glm::mat4& proj = g.proj;
+  g.view = view_matrix(camera);
+  g.proj = projection_matrix(camera, width_, height_);
 
   // A slot whose frame is still waiting to be collected keeps its query; the frame drawn while
   // both are busy goes untimed.
@@ -257,35 +254,43 @@ void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const
   glDepthFunc(GL_LESS);
   glEnable(GL_MULTISAMPLE);
 
+  if (draw_solids) {
+    draw_solids();
+    glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);  // in case it bound another
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+  }
   if (particle_count > 0) draw_points(g.point_vao, particle_count, style.radius, nullptr, style);
   if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
-
-  if (container) {
-    const Vec3& a = container->min;
-    const Vec3& b = container->max;
-    const float c[8][3] = {{a.x, a.y, a.z}, {b.x, a.y, a.z}, {b.x, b.y, a.z}, {a.x, b.y, a.z},
-                           {a.x, a.y, b.z}, {b.x, a.y, b.z}, {b.x, b.y, b.z}, {a.x, b.y, b.z}};
-    const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                              {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-    float v[24][3];
-    for (int e = 0; e < 12; ++e)
-      for (int k = 0; k < 3; ++k) {
-        v[2 * e][k] = c[edges[e][0]][k];
-        v[2 * e + 1][k] = c[edges[e][1]][k];
-      }
-    glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof v, v);
-    glUseProgram(g.lines.id());
-    const glm::mat4 vp = proj * view;
-    glUniformMatrix4fv(g.lines.uniform("u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform3fv(g.lines.uniform("u_colour"), 1, kContainerColour.data());
-    glBindVertexArray(g.line_vao);
-    glDrawArrays(GL_LINES, 0, 24);
-  }
+  if (container) draw_container(*container);
   glBindVertexArray(0);
   glUseProgram(0);
   resolve();
   check_gl("PointRenderer::draw");
+}
+
+void PointRenderer::draw_container(const RenderBox& container) {
+  Gl& g = *gl_;
+  const Vec3& a = container.min;
+  const Vec3& b = container.max;
+  const float c[8][3] = {{a.x, a.y, a.z}, {b.x, a.y, a.z}, {b.x, b.y, a.z}, {a.x, b.y, a.z},
+                         {a.x, a.y, b.z}, {b.x, a.y, b.z}, {b.x, b.y, b.z}, {a.x, b.y, b.z}};
+  const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                            {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  float v[24][3];
+  for (int e = 0; e < 12; ++e)
+    for (int k = 0; k < 3; ++k) {
+      v[2 * e][k] = c[edges[e][0]][k];
+      v[2 * e + 1][k] = c[edges[e][1]][k];
+    }
+  glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof v, v);
+  glUseProgram(g.lines.id());
+  const glm::mat4 vp = g.proj * g.view;
+  glUniformMatrix4fv(g.lines.uniform("u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform3fv(g.lines.uniform("u_colour"), 1, kContainerColour.data());
+  glBindVertexArray(g.line_vao);
+  glDrawArrays(GL_LINES, 0, 24);
 }
 
 void PointRenderer::resolve() {

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -51,8 +52,12 @@ class PointRenderer {
 
   // The first particle_count particles of the buffer and the bodies; the container as lines
   // unless null. The GPU time of the draw is measured (GL timer query) and comes back with the
-  // frame's read-back (collect_read_back) or from last_draw_gpu_ms().
-  void draw(const Camera& camera, std::size_t particle_count, const RenderBox* container, const ParticleStyle& style);
+  // frame's read-back (collect_read_back) or from last_draw_gpu_ms(). draw_solids, when given,
+  // is called after the clear, before the particles, with the multisampled framebuffer bound:
+  // what it draws depth-tested and depth-writing (the rigid bodies' meshes, MeshRenderer) and
+  // the sprites (which write their spheres' depth) hide each other by the depth test.
+  void draw(const Camera& camera, std::size_t particle_count, const RenderBox* container, const ParticleStyle& style,
+            const std::function<void()>& draw_solids = {});
   // Draws the overlay triangles (overlay_triangles(): x, y, r, g, b a vertex, pixels from the
   // top-left) over the last draw(), without depth test; counted in the draw's GPU time.
   void draw_overlay(const std::vector<float>& triangles);
@@ -75,6 +80,7 @@ class PointRenderer {
 
  private:
   void resolve();  // the multisampled framebuffer into the one-sample one
+  void draw_container(const RenderBox& container);  // its 12 edges as lines
   void draw_points(unsigned vao, std::size_t count, float radius, const Rgb* fixed_colour, const ParticleStyle& style);
   struct Gl;
   std::unique_ptr<Gl> gl_;

@@ -1,12 +1,15 @@
 #version 450 core
 // A lit sphere impostor: the view ray through this pixel meets the particle's sphere (or the
-// fragment is discarded); the hit point gives the normal and the depth (gl_FragDepth).
+// fragment is discarded); the hit point gives the normal and the depth (gl_FragDepth): the
+// sphere's own depth at this pixel, so that a sprite meets a mesh (mesh.frag) or another sprite
+// where their surfaces cross, not where the sprite's flat square would.
 in vec3 v_center_view;
 in vec3 v_colour;
 
 uniform mat4 u_proj;
 uniform float u_radius;
 uniform vec2 u_viewport;
+uniform vec3 u_light;  // towards the light, view space (render/lighting.h)
 
 out vec4 frag_colour;
 
@@ -23,7 +26,7 @@ void main() {
   vec3 hit = t * d;
   vec3 n = (hit - c) / u_radius;
 
-  const vec3 light = normalize(vec3(-0.3, 0.4, 1.0));
+  vec3 light = normalize(u_light);
   float diffuse = max(dot(n, light), 0.0);
   vec3 h = normalize(light - d);
   float specular = pow(max(dot(n, h), 0.0), 64.0);

@@ -18,3 +18,10 @@ gtest_discover_tests(dfpbf_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # and function lengths), and the checker's own test on a tree with one offence of each kind.
 add_test(NAME CodeRules COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check-code-rules.py ${PROJECT_SOURCE_DIR})
 add_test(NAME CodeRulesSelfTest COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check-code-rules.py --self-test)
+
+# tools/plot-bodies.py (bodies.csv to a PNG): a synthetic two-body log plots (a valid PNG, the
+# heave amplitudes printed back), bad logs exit 2 naming the column or line and leave no PNG, no
+# matplotlib exits 3. Skipped (77) where no Python here has matplotlib (python3-matplotlib).
+add_test(NAME PlotBodiesScript
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bodies_test.py ${PROJECT_SOURCE_DIR}/tools/plot-bodies.py)
+set_tests_properties(PlotBodiesScript PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -42,14 +42,22 @@ inline std::vector<glm::dvec3> to_dvec3s(const std::vector<Vec3>& in) {
   return out;
 }
 
+// The boundary with its body ids (all the container's where the state has none).
 inline std::unique_ptr<CpuBackend> make_cpu_backend(const Scene& scene, const InitialState& st) {
-  return std::make_unique<CpuBackend>(make_engine_config(scene), to_vec3s(st.fluid_positions),
-                                      to_vec3s(st.fluid_velocities), to_vec3s(st.boundary_positions));
+  const EngineConfig config = make_engine_config(scene);
+  std::vector<uint32_t> body = st.boundary_bodies;
+  if (body.size() != st.boundary_positions.size()) body.clear();
+  return std::make_unique<CpuBackend>(
+      config, FluidState{to_vec3s(st.fluid_positions), to_vec3s(st.fluid_velocities)},
+      prepare_boundary(config, BoundaryInput{to_vec3s(st.boundary_positions), {}, std::move(body)}));
 }
 
+// With the scene's rigid bodies attached.
 inline Simulation make_simulation(const Scene& scene) {
   const InitialState st = sample_scene(scene);
-  return Simulation(scene, make_cpu_backend(scene, st));
+  Simulation sim(scene, make_cpu_backend(scene, st));
+  sim.attach_bodies(st);
+  return sim;
 }
 
 // Rounds a double vector set to float, so engine and reference see bit-equal inputs.

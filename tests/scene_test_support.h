@@ -37,6 +37,11 @@ inline nlohmann::json full_scene_json() {
   })");
 }
 
+// A shipped mesh (scenes/meshes/, made by tools/make-meshes.py) by its absolute path, so that a
+// body's "mesh" resolves whatever file name the scene is parsed as.
+inline std::string shipped_mesh(const std::string& name) {
+  return std::string(DFPBF_SOURCE_DIR) + "/scenes/meshes/" + name;
+}
 
 inline Scene parse_scene_json(const nlohmann::json& j, const std::string& origin,
                               const std::vector<SceneOverride>& overrides = {}) {

@@ -137,7 +137,8 @@ TEST(MovingBoundary, PreparingTheSameBoundaryAgainChangesNothing) {
 }
 
 // Body ids: particles of two bodies, each with its own impulse; their sum is the impulse of the
-// same particles counted as one body.
+// same particles, with the same volumes (a body's volumes count its own particles only, so the
+// split set is weighed once and the one-body set takes its volumes), counted as one body.
 TEST(MovingBoundary, EachBodyGetsItsOwnShare) {
   const Scene s = resting_column();
   const InitialState st = sample_scene(s);
@@ -148,8 +149,11 @@ TEST(MovingBoundary, EachBodyGetsItsOwnShare) {
   for (std::size_t k = 0; k < split.x.size(); ++k) split.body[k] = split.x[k].z < 0.01f ? 1u : 0u;  // the floor
   const BoundarySet two = prepare_boundary(c, split);
   ASSERT_EQ(two.body_count, 2u);
+  BoundarySet one = two;
+  one.body.assign(one.body.size(), 0u);
+  one.body_count = 1;
   Simulation sim2(s, std::make_unique<CpuBackend>(c, FluidState{test::to_vec3s(st.fluid_positions), {}}, two));
-  Simulation sim1(s, backend_collecting_forces(s, st));
+  Simulation sim1(s, std::make_unique<CpuBackend>(c, FluidState{test::to_vec3s(st.fluid_positions), {}}, one));
   for (int k = 0; k < 10; ++k) {
     sim2.step();
     sim1.step();

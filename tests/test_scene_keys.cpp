@@ -58,11 +58,35 @@ json full() {
   j["time"] = {{"mode", "cfl"}, {"dt", 0.004}, {"steps", 7}};
   j["render"] = json::parse(R"({"camera": {"position": [2, -2, 1], "look_at": [0.3, 0.15, 0.2], "fov": 50},
                                 "speed_min": 0.5, "speed_max": 3, "show_boundary": true})");
+  j["bodies"] = json::parse(R"([{"name": "crate", "position": [0.45, 0.15, 0.1], "rotation": [0, 0, 30],
+                                 "scale": 0.1, "dynamic": true, "density": 600, "velocity": [0, 0, -0.5],
+                                 "angular_velocity": [0, 0, 1], "friction": 0.25, "seed": 9}])");
+  j["bodies"][0]["mesh"] = dfpbf::test::shipped_mesh("box.obj");
   return j;
 }
 
 Scene parse(const json& j, const std::vector<SceneOverride>& o = {}) {
   return dfpbf::test::parse_scene_json(j, kOrigin, o);
+}
+
+// Every member of the bodies but mesh_path, which is where the mesh was read from (the scene's
+// folder and the mesh's name, as source_path is where the scene was).
+void expect_same_bodies(const std::vector<dfpbf::RigidBodySettings>& a,
+                        const std::vector<dfpbf::RigidBodySettings>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].name, b[i].name) << i;
+    EXPECT_EQ(a[i].mesh, b[i].mesh) << i;
+    EXPECT_EQ(a[i].position, b[i].position) << i;
+    EXPECT_EQ(a[i].rotation, b[i].rotation) << i;
+    EXPECT_EQ(a[i].scale, b[i].scale) << i;
+    EXPECT_EQ(a[i].dynamic, b[i].dynamic) << i;
+    EXPECT_EQ(a[i].density, b[i].density) << i;
+    EXPECT_EQ(a[i].velocity, b[i].velocity) << i;
+    EXPECT_EQ(a[i].angular_velocity, b[i].angular_velocity) << i;
+    EXPECT_EQ(a[i].friction, b[i].friction) << i;
+    EXPECT_EQ(a[i].seed, b[i].seed) << i;
+  }
 }
 
 // Every member of the scene but source_path, which is where it was read from.
@@ -84,6 +108,7 @@ void expect_same_scene(const Scene& a, const Scene& b) {
     EXPECT_EQ(a.fluid_blocks[i].box.max, b.fluid_blocks[i].box.max) << i;
     EXPECT_EQ(a.fluid_blocks[i].velocity, b.fluid_blocks[i].velocity) << i;
   }
+  expect_same_bodies(a.bodies, b.bodies);
   const dfpbf::WindSettings &w = a.wind, &v = b.wind;
   EXPECT_EQ(w.enabled, v.enabled);
   EXPECT_EQ(w.velocity, v.velocity);
@@ -187,10 +212,11 @@ TEST(SceneKeys, TheRequiredKeysAreTheGeometryAndTheStep) {
   for (const dfpbf::keys::KeyInfo* k : dfpbf::keys::all_keys()) {
     if (k->need == dfpbf::keys::Need::required) required.push_back(k->path);
   }
-  // Inside optional sections: a camera needs its eye and target, a pulse its two values.
+  // Inside optional sections: a body needs its mesh, a camera its eye and target, a pulse its two values.
   EXPECT_EQ(required, (std::vector<std::string>{
                           "name", "particle_radius", "container", "container.min", "container.max", "fluid_blocks",
-                          "fluid_blocks[i].min", "fluid_blocks[i].max", "wind.pulse.period", "wind.pulse.width",
+                          "fluid_blocks[i].min", "fluid_blocks[i].max", "bodies[i].mesh", "wind.pulse.period",
+                          "wind.pulse.width",
                           "wind.pulse.a3_period", "wind.pulse.a3_pulse_width", "time", "time.dt",
                           "render.camera.position", "render.camera.look_at"}));
   const std::pair<const char*, const char*> left_out[] = {
@@ -204,6 +230,11 @@ TEST(SceneKeys, TheRequiredKeysAreTheGeometryAndTheStep) {
     dfpbf::test::expect_scene_error([&] { parse(j); }, {"scenes/m.json: missing key '" + std::string(key) + "'"},
                                     kOrigin);
   }
+  json body = minimal();
+  body["bodies"] = json::parse(R"([{"position": [0.3, 0.15, 0.1], "scale": 0.1}])");
+  dfpbf::test::expect_scene_error([&] { parse(body); }, {"scenes/m.json: missing key 'bodies[0].mesh'"}, kOrigin);
+  body["bodies"][0]["mesh"] = dfpbf::test::shipped_mesh("box.obj");
+  EXPECT_EQ(parse(body).bodies.size(), 1u);
 }
 
 TEST(SceneKeys, PartialSolverSectionTakesTheRestFromTheDefaults) {
@@ -315,7 +346,7 @@ TEST(ScenePrinter, WritesEveryDeclaredKey) {
 TEST(SceneKeys, DocsListEveryKeyAsDeclared) {
   const std::string docs = dfpbf::test::read_file(DFPBF_SOURCE_DIR "/docs/scenes.md");
   const std::vector<std::string> sections = dfpbf::key_table_sections();
-  EXPECT_EQ(sections.size(), 11u);
+  EXPECT_EQ(sections.size(), 12u);
   for (const std::string& s : sections) {
     EXPECT_NE(docs.find(dfpbf::key_table_block(s)), std::string::npos)
         << "docs/scenes.md does not hold the table of '" << s << "' as declared: replace it with the output of "
@@ -335,8 +366,12 @@ TEST(CliPrintScene, PrintsTheFilledInSceneAndRunsNothing) {
       60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json printed = json::parse(r.out);
+  // Every section filled in, but an optional array the scene leaves out ("bodies": none), which
+  // the print leaves out too.
   for (const dfpbf::keys::SchemaNode& section : dfpbf::keys::schema().children) {
-    EXPECT_TRUE(printed.contains(section.name)) << section.name;
+    const bool none = section.kind == dfpbf::keys::SchemaNode::array && section.info &&
+                      section.info->need == dfpbf::keys::Need::optional;
+    EXPECT_EQ(printed.contains(section.name), !none) << section.name;
   }
   EXPECT_EQ(printed["solver"]["method"], "dfpbf");
   EXPECT_EQ(printed["solver"]["omega"], 0.0);  // dfpbf's own, resolved after the override
@@ -350,6 +385,43 @@ TEST(CliPrintScene, PrintsTheFilledInSceneAndRunsNothing) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("key 'time.dt'"), std::string::npos) << bad.err;
   EXPECT_TRUE(bad.out.empty()) << bad.out;
+}
+
+// A body is printed with every key of bodies[i] filled in, its mesh as the scene names it: a
+// relative name, read from the scene file's folder (not the working directory).
+TEST(CliPrintScene, PrintsEveryKeyOfABody) {
+  dfpbf::test::TempDir t;
+  fs::create_directories(t / "meshes");
+  fs::copy_file(dfpbf::test::shipped_mesh("box.obj"), t / "meshes/box.obj");
+  json j = minimal();
+  j["bodies"] = json::parse(R"([{"mesh": "meshes/box.obj", "position": [0.45, 0.15, 0.1], "scale": 0.1}])");
+  write(t / "m.json", j.dump(2));
+  const dfpbf::test::ChildResult r =
+      dfpbf::test::run_child({DFPBF_BINARY, "run", t / "m.json", "--print-scene", "--set", "bodies.0.density=2000"}, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json printed = json::parse(r.out);
+  ASSERT_TRUE(printed.contains("bodies")) << r.out;
+  ASSERT_EQ(printed["bodies"].size(), 1u);
+  const json& body = printed["bodies"][0];
+  const dfpbf::keys::SchemaNode* bodies = dfpbf::keys::find_child(dfpbf::keys::schema(), "bodies");
+  ASSERT_NE(bodies, nullptr);
+  ASSERT_EQ(bodies->children.size(), 1u);  // the element node
+  for (const dfpbf::keys::SchemaNode& key : bodies->children[0].children) {
+    EXPECT_TRUE(body.contains(key.name)) << key.name;
+  }
+  EXPECT_EQ(body.size(), bodies->children[0].children.size());
+  EXPECT_EQ(body["mesh"], "meshes/box.obj");
+  EXPECT_EQ(body["name"], "body1");  // the default: its 1-based place
+  EXPECT_EQ(body["density"], 2000.0);
+  const Scene back = dfpbf::parse_scene(r.out, t / "printed.json");
+  EXPECT_EQ(back.bodies.at(0).mesh_path, t / "meshes/box.obj");
+  expect_same_bodies(back.bodies, dfpbf::test::parse_scene_json(j, t / "m.json", {{"bodies.0.density", "2000"}}).bodies);
+  // A mesh that is not beside the scene is refused, naming the body's key.
+  fs::remove(t / "meshes/box.obj");
+  const dfpbf::test::ChildResult gone = dfpbf::test::run_child({DFPBF_BINARY, "run", t / "m.json", "--print-scene"}, 60);
+  EXPECT_EQ(gone.exit_code, 2);
+  EXPECT_NE(gone.err.find("key 'bodies[0].mesh'"), std::string::npos) << gone.err;
+  EXPECT_TRUE(gone.out.empty()) << gone.out;
 }
 
 TEST(CliPrintScene, KeysPrintsTheDocsTables) {

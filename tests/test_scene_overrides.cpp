@@ -118,11 +118,16 @@ json scene_a() {
   j["render"] = json::parse(R"({
     "camera": {"position": [2, -2, 1], "look_at": [0.5, 0.5, 0.3], "up": [0, 0, 1], "fov": 40},
     "fps": 30, "speed_min": 0, "speed_max": "auto", "show_boundary": false})");
+  // A body of every key, so that each bodies[i] key has an element 0 to set.
+  j["bodies"] = json::parse(R"([{"name": "crate", "position": [0.5, 0.5, 0.3], "rotation": [0, 0, 15],
+    "scale": 0.2, "dynamic": true, "density": 500, "velocity": [0, 0, 0], "angular_velocity": [0, 0, 0],
+    "friction": 0.5, "seed": 1}])");
+  j["bodies"][0]["mesh"] = dfpbf::test::shipped_mesh("box.obj");
   return j;
 }
 
 json scene_b() {
-  return json::parse(R"({
+  json j = json::parse(R"({
     "name": "b", "description": "scene b", "particle_radius": 0.02, "rest_density": 998,
     "gravity": [0, 0, -9.8],
     "container": {"min": [-0.1, -0.1, -0.1], "max": [1.2, 1.1, 1.3]},
@@ -143,6 +148,12 @@ json scene_b() {
     "render": {"camera": {"position": [3, -1, 2], "look_at": [0.4, 0.4, 0.2], "up": [0, 1, 1], "fov": 50},
                "fps": 24, "speed_min": 0.5, "speed_max": 4, "show_boundary": true}
   })");
+  // Any of its values fits scene a's body too: inside a's container, whatever a's other keys.
+  j["bodies"] = json::parse(R"([{"name": "ring", "position": [0.55, 0.5, 0.6], "rotation": [10, 20, 30],
+    "scale": 0.5, "dynamic": false, "density": 800, "velocity": [0.1, 0, 0], "angular_velocity": [0, 0, 1],
+    "friction": 0.3, "seed": 7}])");
+  j["bodies"][0]["mesh"] = dfpbf::test::shipped_mesh("lifebuoy.obj");
+  return j;
 }
 
 // The --set form of a declared path: "fluid_blocks[i].min" -> "fluid_blocks.0.min".

@@ -40,9 +40,13 @@ double engine_grid_cells(const dfpbf::Scene& s) {
       .cell_count();
 }
 
+// The boundary estimate is the container's count exactly, plus the bodies' roughly (their
+// surface area over 0.87 b^2, a hexagonal packing at the boundary spacing b): at least the
+// Poisson-disk sampler's count, and at most three times it.
 TEST(SceneSize, BoundsAndIsCloseToTheShippedScenes) {
   const std::vector<std::string> scenes = shipped_scenes();
   ASSERT_GE(scenes.size(), 11u);
+  int with_bodies = 0;
   for (const std::string& path : scenes) {
     const dfpbf::Scene s = dfpbf::load_scene(path);
     const dfpbf::InitialState state = dfpbf::sample_scene(s);
@@ -50,11 +54,25 @@ TEST(SceneSize, BoundsAndIsCloseToTheShippedScenes) {
     const double fluid = static_cast<double>(state.fluid_positions.size());
     EXPECT_GE(z.fluid_particles, fluid) << path;
     EXPECT_LE(z.fluid_particles, 2.0 * fluid) << path;
-    EXPECT_EQ(z.boundary_particles, static_cast<double>(state.boundary_positions.size())) << path;
+    std::size_t body_samples = 0;
+    for (const dfpbf::BodySample& b : state.bodies) body_samples += b.count;
+    dfpbf::Scene walls = s;
+    walls.bodies.clear();
+    const double container_estimate = dfpbf::estimate_scene_size(walls).boundary_particles;
+    EXPECT_EQ(container_estimate, static_cast<double>(state.boundary_positions.size() - body_samples)) << path;
+    const double body_estimate = z.boundary_particles - container_estimate;
+    if (s.bodies.empty()) {
+      EXPECT_EQ(body_estimate, 0.0) << path;
+    } else {
+      ++with_bodies;
+      EXPECT_GE(body_estimate, static_cast<double>(body_samples)) << path;
+      EXPECT_LE(body_estimate, 3.0 * static_cast<double>(body_samples)) << path;
+    }
     // The engine counts its grid in float; a row more or less per axis at most.
     EXPECT_NEAR(z.grid_cells, engine_grid_cells(s), 0.05 * engine_grid_cells(s)) << path;
     EXPECT_GT(z.host_bytes, 100.0 * fluid) << path;
   }
+  EXPECT_GE(with_bodies, 8);  // floating_cube, lighthouse_*, lifebuoy_*, boat_in_wind
 }
 
 // Random blocks (overlapping ones too, where the loader takes them) at radii whose spacings fit

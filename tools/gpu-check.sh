@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
@@ -17,7 +17,10 @@
 #   (tools/paper-tables.sh) into $OUT/tables; stress the scenes that used to explode (issue 15):
 #   scenes/stress/*, the thrown blocks with 1-8 threads a particle and the non-deterministic sort;
 #   wind1m15s the 1M wind block for its 15 s; tall10m the 9.8M tall dam break past its old
-#   blow-up at step 53)
+#   blow-up at step 53; bodies the rigid bodies of issue 17: their GPU tests, the shipped body
+#   scenes checked for fluid inside the bodies, compute-sanitizer on the lifebuoy, the cost of a
+#   dynamic body (lifebuoy dynamic against the same scene with it static, interleaved) and the
+#   body scenes' step rates, and a short lifebuoy run with frames)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -29,7 +32,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m)
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -292,6 +295,43 @@ fi
 has wind1m15s && stress_run wind-1m-15s scenes/wind_block_x18_z05.json --set particle_radius=0.010638298
 # The 9.8M dam break (the tall 73.4k block at r = 0.005) past step 53, where it used to blow up.
 has tall10m && stress_run tall-10m-70steps scenes/tall_dam_break_73k.json --set particle_radius=0.005 --steps 70
+
+if has bodies; then
+  mkdir -p "$OUT/bodies"
+  (cd $BUILD && ./tests/dfpbf_tests --gtest_filter='BodyTrajectories.*:Cuda.*Bod*:Cuda.Moving*' >"$OUT/bodies/gpu-tests.log" 2>&1)
+  note "body gpu tests: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$OUT/bodies/gpu-tests.log" | tr '\n' ' ')"
+  grep -E '^\[  FAILED|Failure' -A3 "$OUT/bodies/gpu-tests.log" | head -20
+  (cd $BUILD && DFPBF_BODY_SCENES=cuda:shipped timeout 240 ./tests/dfpbf_tests --gtest_filter='BodyScenes.*' >"$OUT/bodies/scenes.log" 2>&1)
+  note "body scenes (shipped r, cuda): $(grep -E 'inside a body' "$OUT/bodies/scenes.log" | tr '\n' ';')"
+  compute-sanitizer --tool memcheck --error-exitcode 3 $BIN run scenes/lifebuoy_wind_x18_z05.json --backend cuda \
+    --no-frames --quiet --steps 20 --out "$OUT/bodies/memcheck" >"$OUT/bodies/memcheck.log" 2>&1
+  note "memcheck lifebuoy 20 steps: rc $? $(grep -E 'ERROR SUMMARY' "$OUT/bodies/memcheck.log" | head -1)"
+  for round in 1 2 3; do
+    for mode in dynamic static; do
+      extra=(); [ $mode = static ] && extra=(--set bodies.0.dynamic=false)
+      $BIN bench scenes/lifebuoy_wind_x18_z05.json --backend cuda --steps 300 --warmup 20 "${extra[@]}" \
+        --csv "$OUT/bodies/bench-lifebuoy-$mode-$round.csv" >"$OUT/bodies/bench-lifebuoy-$mode-$round.log" 2>&1 &&
+        note "$(bench_line lifebuoy-$mode-$round "$OUT/bodies/bench-lifebuoy-$mode-$round.csv")"
+    done
+  done
+  for s in lighthouse_wind_t6_pw075 boat_in_wind; do
+    $BIN bench scenes/$s.json --backend cuda --steps 300 --warmup 20 --csv "$OUT/bodies/bench-$s.csv" \
+      >"$OUT/bodies/bench-$s.log" 2>&1 && note "$(bench_line $s "$OUT/bodies/bench-$s.csv")"
+  done
+  # Whole runs: steps a second including everything (bodies.csv, no frames), then frames.
+  for s in lighthouse_wind_t6_pw075 lifebuoy_wind_x15_z8 boat_in_wind; do
+    t0=$(date +%s.%N)
+    $BIN run scenes/$s.json --backend cuda --no-frames --quiet --duration 5 --out "$OUT/bodies/run-$s" >"$OUT/bodies/run-$s.log" 2>&1
+    rc=$?
+    t1=$(date +%s.%N)
+    note "run $s 5 s: rc $rc, $(python3 -c "print('%.0f steps a second' % (1000 / ($t1 - $t0)))") $(grep -E '^done:' "$OUT/bodies/run-$s.log" | cut -c1-120)"
+  done
+  $BIN run scenes/lifebuoy_wind_x18_z05.json --backend cuda --duration 2 --quiet --out "$OUT/bodies/frames-lifebuoy" \
+    >"$OUT/bodies/frames-lifebuoy.log" 2>&1
+  note "lifebuoy 2 s with frames: rc $? $(grep -E 'frames in|particles to GL' "$OUT/bodies/frames-lifebuoy.log" | tr '\n' ' ' | cut -c1-200)"
+  # Three frames come back (the archive stays small), the video and bodies.csv whole.
+  find "$OUT/bodies/frames-lifebuoy/frames" -name '*.png' | sort | awk 'NR % 25 != 1' | xargs -r rm -f
+fi
 
 echo
 echo "==================== summary ===================="

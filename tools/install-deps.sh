@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libglm-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev libtinyobjloader-dev
-  python3 python3-glad
+  python3 python3-glad python3-matplotlib
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libglvnd0
   ffmpeg
 )

@@ -8,6 +8,7 @@
 #include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
 #include "cuda/physics/grid_cell.cuh"
+#include "cuda/physics/rigid_pose.cuh"
 
 #include <cstdint>
 
@@ -63,10 +64,27 @@ struct BareNeighbourPhase {
 // gamma / sum_k W_bk (boundary_volume.cuh, docs/physics.md "Boundary volume").
 struct BoundaryVolumePhase {
   GridView boundary;
+  const uint32_t* body;
   SphKernel kernel;
   float gamma;
   float* volume;
-  DFPBF_HD void operator()(uint32_t b) const { volume[b] = gamma * boundary_volume(b, boundary, kernel); }
+  DFPBF_HD void operator()(uint32_t b) const { volume[b] = gamma * boundary_volume(b, boundary, body, kernel); }
+};
+
+// A rigid body's boundary particles at their body's pose (docs/physics.md, "Rigid bodies", step
+// 5; rigid_pose.cuh), from their positions x0 in the set as it was given.
+struct RigidBoundaryPhase {
+  const Vec3* x0;
+  const uint32_t* body;
+  const BodyPose* poses;
+  Vec3* x;
+  Vec3* v;
+  DFPBF_HD void operator()(uint32_t b) const {
+    const BodyPose& p = poses[body[b]];
+    const Vec3 xb = posed_position(p, x0[b]);
+    x[b] = xb;
+    v[b] = posed_velocity(p, xb);
+  }
 };
 
 }  // namespace dfpbf

@@ -8,6 +8,7 @@
 #include "app/frame_path.h"
 #include "app/run_header.h"
 #include "app/run_loop.h"
+#include "app/bodies_observer.h"
 #include "app/run_observers.h"
 #include "app/video.h"
 #include "io/output_dir.h"
@@ -27,7 +28,8 @@ namespace {
 void clear_earlier_run(OutputDir& out) {
   out.remove_stale();
   remove_stale_frames(out.path("frames"));
-  for (const char* name : {"video.mp4", "video.mp4.partial", "frames.csv", "frames.csv.partial"}) {
+  for (const char* name : {"video.mp4", "video.mp4.partial", "frames.csv", "frames.csv.partial", "bodies.csv",
+                           "bodies.csv.partial"}) {
     std::error_code ec;
     std::filesystem::remove(out.path(name), ec);
   }
@@ -146,6 +148,12 @@ int run_command(const RunOptions& o) {
   ProgressObserver progress(!o.quiet, sim.planned_steps(), scene.time.duration);
   // Closed in the reverse order: the progress line ends first, metrics.csv is renamed last.
   RunLoop loop{&metrics, &totals, &vtk, frames.get(), &progress};
+  // bodies.csv where the scene has bodies that move (docs/physics.md, "Rigid bodies").
+  std::unique_ptr<BodiesObserver> bodies;
+  if (scene.has_dynamic_bodies()) {
+    bodies = std::make_unique<BodiesObserver>(out.path("bodies.csv"));
+    loop.add(*bodies);
+  }
   RunLoopOptions until_the_end;
   until_the_end.stop_on_interrupt = true;
   const RunOutcome end = loop.run(sim, until_the_end);

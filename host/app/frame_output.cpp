@@ -2,6 +2,9 @@
 
 #if defined(DFPBF_HAVE_RENDER)
 
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
 #include "engine/point_conversion.h"
 
 #include <algorithm>
@@ -43,6 +46,33 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   renderer_->set_speed_min(speed_min_);
   // Smaller, so that the fluid shows between them.
   if (look.show_boundary) renderer_->set_body_particles(to_vec3s(initial.boundary_positions), radius_ * 0.5f);
+  // The rigid bodies as shaded meshes, in world coordinates at t = 0; set_body_poses moves them.
+  std::vector<render::RenderMesh> meshes;
+  for (const BodySample& b : initial.bodies) {
+    render::RenderMesh m;
+    m.vertices = to_vec3s(b.mesh.vertices);
+    for (const auto& t : b.mesh.triangles) m.triangles.insert(m.triangles.end(), t.begin(), t.end());
+    m.colour = b.dynamic ? render::Rgb{0.95f, 0.45f, 0.1f} : render::Rgb{0.85f, 0.85f, 0.8f};
+    meshes.push_back(std::move(m));
+  }
+  if (!meshes.empty()) renderer_->set_meshes(std::move(meshes));
+}
+
+// Model matrix of body k: x = R (x0 - c0) + c, column-major.
+void FrameOutput::set_body_poses(const RigidBodies& bodies) {
+  std::vector<render::ModelMatrix> m(bodies.count());
+  for (std::size_t k = 0; k < bodies.count(); ++k) {
+    const glm::dmat3 r = glm::mat3_cast(bodies.state(k).orientation);
+    const glm::dvec3 t = bodies.state(k).centre - r * bodies.sample(k).centre;
+    render::ModelMatrix& a = m[k];
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) a[4 * col + row] = static_cast<float>(r[col][row]);
+      a[4 * col + 3] = 0.0f;
+    }
+    for (int row = 0; row < 3; ++row) a[12 + row] = static_cast<float>(t[row]);
+    a[15] = 1.0f;
+  }
+  if (!m.empty()) renderer_->set_mesh_transforms(m);
 }
 
 FrameOutput::~FrameOutput() {

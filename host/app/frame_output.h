@@ -14,6 +14,7 @@
 #if defined(DFPBF_HAVE_RENDER)
 
 #include "engine/backend.h"
+#include "engine/rigid_bodies.h"
 #include "io/frame_timings.h"
 #include "render/frame_renderer.h"
 #include "render/png_queue.h"
@@ -57,6 +58,8 @@ class FrameOutput {
   // The overlay shows t_s on every frame instead of each frame's own time (bench frames, which
   // all show one state); a negative value undoes it.
   void hold_overlay_time(double t_s) { held_time_ = t_s; }
+  // Where the rigid bodies' meshes are drawn from now on (their current poses).
+  void set_body_poses(const RigidBodies& bodies);
   // Renders every frame whose time is at or before t (the backend's state after step `step`).
   void catch_up(Backend& b, double t, long step);
   // Collects every frame still in the read-back buffers and writes every queued PNG.

@@ -84,9 +84,13 @@ class RenderedFrames : public FrameObserver {
   }
   FrameRunSummary summary() const override { return summary_; }
 
-  void on_start(Simulation& sim) override { output_->catch_up(sim.backend(), sim.time(), sim.steps_done()); }
+  void on_start(Simulation& sim) override {
+    if (sim.bodies()) output_->set_body_poses(*sim.bodies());
+    output_->catch_up(sim.backend(), sim.time(), sim.steps_done());
+  }
   void on_step(Simulation& sim, const StepReport& r) override {
     output_->add_simulation_ms(r.ms_total);
+    if (sim.bodies()) output_->set_body_poses(*sim.bodies());
     output_->catch_up(sim.backend(), sim.time(), r.step);
   }
   // Every frame started is collected and written before the run counts as finished.

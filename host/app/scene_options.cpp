@@ -27,12 +27,24 @@ PreparedRun prepare_run(const SceneOptions& o) {
   r.scene = load_scene_with_options(o);
   r.initial = sample_scene(r.scene);
   r.sampling_notes = describe_fluid_sampling(r.initial);
+  for (std::size_t k = 0; k < r.initial.bodies.size(); ++k) {
+    const BodySample& b = r.initial.bodies[k];
+    char line[300];
+    if (b.dynamic)
+      std::snprintf(line, sizeof line, "body %zu '%s': dynamic, %zu boundary particles, %.4g m^3, %.4g kg", k + 1,
+                    b.name.c_str(), b.count, b.volume, b.mass);
+    else
+      std::snprintf(line, sizeof line, "body %zu '%s': static, %zu boundary particles, %.4g m^3", k + 1,
+                    b.name.c_str(), b.count, b.volume);
+    r.sampling_notes.push_back(line);
+  }
   BackendChoice choice = make_backend(o.backend, r.scene, r.initial);
   r.backend_name = choice.backend->name();
   r.backend_note = choice.note;
   r.boundary_count = choice.backend->boundary_count();
   r.cuda_device = choice.cuda_device;
   r.sim = std::make_unique<Simulation>(r.scene, std::move(choice.backend));
+  r.sim->attach_bodies(r.initial);
   return r;
 }
 

@@ -7,6 +7,7 @@
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/grid_cell.cuh"
+#include "cuda/physics/rigid_pose.cuh"
 #include "cuda/physics/sph_kernel.cuh"
 #include "cuda/physics/stop_rule.cuh"
 #include "cuda/physics/wind_field.cuh"
@@ -179,6 +180,12 @@ class Backend {
   // The boundary moved (an update hook, simulation.h): take its new positions and velocities;
   // the next build_neighbourhoods() sees them. The set comes from prepare_boundary().
   virtual void set_boundary(const BoundarySet& boundary) = 0;
+  // Rigid bodies: one pose a body (poses.size() == the set's body_count): every boundary particle
+  // of the set last given to set_boundary() moves as its body's pose says, and the set is sorted
+  // into the grid again; volumes stay (docs/physics.md, "Rigid bodies": a body's volumes count its
+  // own particles only). The next build_neighbourhoods() sees the new set. Throws
+  // std::runtime_error when a particle lies outside the grid.
+  virtual void set_body_poses(const std::vector<BodyPose>& poses) = 0;
   // Step 9 and the checks.
   virtual FinishResult finish_step() = 0;
   // The trust region's work since the last call (call after finish_step()): the count always, the

@@ -19,4 +19,9 @@ struct BoundaryInput {
 // puts boundary particles on the container).
 BoundarySet prepare_boundary(const EngineConfig& config, const BoundaryInput& input);
 
+// The set `rest` (as prepare_boundary gave it) with each particle moved by its body's pose
+// (rigid_pose.cuh), sorted into the grid again, volumes and body ids carried along; the CPU
+// backend's set_body_poses. Throws std::runtime_error when a particle lies outside the grid.
+BoundarySet posed_boundary(const EngineConfig& config, const BoundarySet& rest, const std::vector<BodyPose>& poses);
+
 }  // namespace dfpbf

@@ -18,7 +18,7 @@ constexpr uint32_t kNone = 0xffffffffu;
 }  // namespace
 
 CpuBackend::CpuBackend(const EngineConfig& config, const FluidState& fluid, const BoundarySet& boundary)
-    : config_(config), x_(fluid.x), xp_(fluid.x), v_(fluid.v), boundary_(boundary) {
+    : config_(config), x_(fluid.x), xp_(fluid.x), v_(fluid.v), boundary_(boundary), rest_(boundary) {
   const std::size_t n = x_.size();
   if (v_.size() != n) v_.assign(n, Vec3{0, 0, 0});
   id_.resize(n);
@@ -162,6 +162,8 @@ double CpuBackend::velocity_iteration(float dt, float omega) {
   parallel_for(n, AddScaledPhase{v_.data(), delta_.data(), 1.0f + omega, lambda_.data(), sums});
   return n > 0 ? static_cast<double>(dt) * s.sum / static_cast<double>(n) : 0.0;
 }
+
+void CpuBackend::set_body_poses(const std::vector<BodyPose>& poses) { boundary_ = posed_boundary(config_, rest_, poses); }
 
 // Each body's impulse as a sum over fluid particles in grid order (the same bits every run).
 void CpuBackend::accumulate_body_impulses(float dt) {

@@ -33,7 +33,11 @@ class CpuBackend final : public Backend {
   double velocity_iteration(float dt, float omega) override;
   void accumulate_body_impulses(float dt) override;
   std::vector<BodyImpulse> take_body_impulses() override;
-  void set_boundary(const BoundarySet& boundary) override { boundary_ = boundary; }
+  void set_boundary(const BoundarySet& boundary) override {
+    boundary_ = boundary;
+    rest_ = boundary;
+  }
+  void set_body_poses(const std::vector<BodyPose>& poses) override;
   FinishResult finish_step() override;
   BoundReport take_bound_report(bool with_particle) override;
   double max_speed() override;
@@ -96,6 +100,7 @@ class CpuBackend final : public Backend {
   std::vector<Vec3> scratch_vec_, scratch_vec2_;
   std::vector<uint32_t> scratch_id_;
   BoundarySet boundary_;
+  BoundarySet rest_;  // the set as given: set_body_poses moves it
   // Neighbour sets of the step (compressed rows).
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
 

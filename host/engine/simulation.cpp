@@ -33,6 +33,7 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
   c.warm_start = static_cast<float>(scene.solver.warm_start);
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
+  c.collect_body_forces = scene.has_dynamic_bodies();
   return c;
 }
 
@@ -86,6 +87,13 @@ void Simulation::set_boundary_motion(std::unique_ptr<BoundaryMotion> motion, Bou
   boundary_ = std::move(boundary);
 }
 
+void Simulation::attach_bodies(const InitialState& initial) {
+  if (initial.bodies.size() != scene_.bodies.size())
+    throw std::invalid_argument("attach_bodies: the state has " + std::to_string(initial.bodies.size()) +
+                                " bodies and the scene " + std::to_string(scene_.bodies.size()));
+  bodies_ = std::make_unique<RigidBodies>(scene_, initial);
+}
+
 long Simulation::planned_steps() const {
   if (scene_.time.steps > 0) return scene_.time.steps;
   if (scene_.time.mode == TimeStepMode::cfl) return -1;
@@ -137,6 +145,11 @@ StepReport Simulation::step() {
   r.wind = wind.has_value();
   if (motion_ && motion_->update(time_, r.dt, body_forces_, boundary_))
     backend_->set_boundary(prepare_boundary(config_, boundary_));
+  if (scene_.has_dynamic_bodies()) {
+    if (!bodies_)
+      throw std::logic_error(scene_.source_path + ": the scene has dynamic bodies: call attach_bodies() before step()");
+    backend_->set_body_poses(bodies_->advance(r.dt, body_forces_));
+  }
   const double dt_sub = r.dt / r.substeps;
   for (int k = 0; k < r.substeps; ++k) substep(dt_sub, wind, r);
   body_forces_.clear();

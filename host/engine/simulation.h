@@ -5,6 +5,7 @@
 #include "engine/backend.h"
 #include "engine/boundary_set.h"
 #include "engine/method_registry.h"
+#include "engine/rigid_bodies.h"
 #include "engine/time_step_method.h"
 #include "engine/step_report.h"
 #include "engine/wind_schedule.h"
@@ -56,6 +57,11 @@ class Simulation {
   // The hook is asked before each step from now on; `boundary` is the boundary as the backend
   // holds it now (for the container: the sampled boundary positions, at rest).
   void set_boundary_motion(std::unique_ptr<BoundaryMotion> motion, BoundaryInput boundary);
+  // The scene's rigid bodies (docs/physics.md, "Rigid bodies") from the state the backend was
+  // made from: the dynamic ones move before every step from now on. A scene with dynamic bodies
+  // must have them attached before its first step (step() refuses otherwise).
+  void attach_bodies(const InitialState& initial);
+  const RigidBodies* bodies() const { return bodies_.get(); }
   // The fluid's force and torque on each body over the last step (boundary_reaction.cuh), where
   // the backend collects them (EngineConfig::collect_body_forces); else empty.
   const std::vector<BodyForce>& body_forces() const { return body_forces_; }
@@ -80,6 +86,7 @@ class Simulation {
   long step_ = 0;
   double velocity_max_ = 0.0;
   std::unique_ptr<BoundaryMotion> motion_;
+  std::unique_ptr<RigidBodies> bodies_;
   BoundaryInput boundary_;
   EngineConfig config_;
   std::vector<BodyForce> body_forces_;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -153,6 +154,14 @@ ReferenceSolver::BoundaryPush ReferenceSolver::boundary_push(std::size_t i, doub
     sum += term;
     p.push += term;
     p.moment += glm::cross(xb_[b], term);
+    // The body's share: its terms in the same order. A neighbour set sorted by index (step 2)
+    // meets each body in one run; one given from outside may not, and then adds a body twice.
+    const std::uint32_t body = body_of_[b];
+    if (p.bodies.empty() || p.bodies.back().body != body) {
+      p.bodies.push_back(BodyPush{body, glm::dvec3(0.0), glm::dvec3(0.0)});
+    }
+    p.bodies.back().push += term;
+    p.bodies.back().moment += glm::cross(xb_[b], term);
   }
   return p;
 }
@@ -163,6 +172,10 @@ void ReferenceSolver::add_boundary_reaction(const BoundaryPush& p, double scale)
   const double m = scene_.rest_density * volume_;
   impulse_ -= m * scale * p.push;
   angular_impulse_ -= m * scale * p.moment;
+  for (const BodyPush& part : p.bodies) {
+    body_impulse_[part.body] -= m * scale * part.push;
+    body_angular_impulse_[part.body] -= m * scale * part.moment;
+  }
 }
 
 }  // namespace dfpbf::reference

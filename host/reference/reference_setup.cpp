@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,7 @@ ReferenceSolver::ReferenceSolver(const Scene& scene, const InitialState& initial
       x_(initial.fluid_positions),
       v_(initial.fluid_velocities),
       xb_(initial.boundary_positions),
+      rigid_(scene, initial),
       wind_pulses_(scene.wind) {
   if (!(scene.particle_radius > 0.0)) {
     throw std::runtime_error("reference solver: particle_radius must be positive");
@@ -30,8 +32,33 @@ ReferenceSolver::ReferenceSolver(const Scene& scene, const InitialState& initial
                              " fluid positions but " + std::to_string(v_.size()) + " velocities");
   }
   init_particle_arrays();
+  init_boundary_bodies(initial);
   init_lattice_constants();
   init_boundary_volumes();
+}
+
+// The body of every boundary particle (all the container's where the state names none), the
+// per-body force sums, and a dynamic body's particles carrying its initial motion (docs/physics.md
+// "Rigid bodies", step 5; xb_ stays the sampled positions until the first step moves them).
+void ReferenceSolver::init_boundary_bodies(const InitialState& initial) {
+  body_of_ = initial.boundary_bodies;
+  if (body_of_.empty()) body_of_.assign(xb_.size(), 0u);
+  if (body_of_.size() != xb_.size()) {
+    throw std::runtime_error("reference solver: " + std::to_string(body_of_.size()) + " boundary body ids for " +
+                             std::to_string(xb_.size()) + " boundary particles");
+  }
+  const std::size_t bodies = 1 + initial.bodies.size();
+  for (std::uint32_t id : body_of_) {
+    if (id >= bodies) {
+      throw std::runtime_error("reference solver: boundary body id " + std::to_string(id) + " but only " +
+                               std::to_string(bodies) + " bodies (the container included)");
+    }
+  }
+  for (std::vector<glm::dvec3>* per_body : {&body_impulse_, &body_angular_impulse_, &body_force_, &body_torque_}) {
+    per_body->assign(bodies, glm::dvec3(0.0));
+  }
+  std::vector<glm::dvec3> moved = xb_;
+  rigid_.place_particles(moved, ub_);
 }
 
 // Every per-particle quantity starts at zero, the neighbour sets empty; the predicted positions
@@ -80,7 +107,8 @@ void ReferenceSolver::init_lattice_constants() {
 
 // Boundary volume scale gamma: the scene's number, or calibrated (docs/physics.md, "Boundary
 // volume (Akinci et al. 2012, scaled)"). Then the volumes V_b = gamma / sum_k W(x_b - x_k) over
-// boundary particles k, b itself included. The boundary is static, so this is done once.
+// boundary particles k of b's own body, b itself included (docs/physics.md "Rigid bodies",
+// "Volumes"): a rigid body's layer keeps its volumes as it moves, so this is done once.
 void ReferenceSolver::init_boundary_volumes() {
   if (scene_.boundary_volume_calibrated) {
     gamma_ = calibrate_boundary_volume_scale();
@@ -94,7 +122,8 @@ void ReferenceSolver::init_boundary_volumes() {
   const Bins bins(xb_, h_);
   for (std::size_t b = 0; b < xb_.size(); ++b) {
     double sum = 0.0;
-    for (int k : bins.within(xb_[b])) sum += kernel(xb_[b] - xb_[k]);
+    for (int k : bins.within(xb_[b]))
+      if (body_of_[k] == body_of_[b]) sum += kernel(xb_[b] - xb_[k]);
     vb_[b] = gamma_ / sum;  // sum >= W(0) > 0 because b is its own neighbour
   }
 }

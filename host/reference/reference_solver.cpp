@@ -8,6 +8,7 @@
 //   reference_density.cpp     the density solver (steps 3-4)
 //   reference_velocity.cpp    velocities, viscosity, wind and the velocity solver (steps 5-8)
 //   reference_methods.cpp     which of them each method runs
+//   reference_rigid_bodies.cpp  the rigid bodies' motion and contacts
 // and this file, the step driver (Algorithm A4) with its checks.
 #include "reference/reference_methods.h"
 #include "reference/reference_solver.h"
@@ -75,14 +76,34 @@ ReferenceStepReport ReferenceSolver::step() {
   if (scene_.wind.enabled) blow = wind_pulses_.step(time_, dt);
   report.wind = blow.on;
 
-  // The boundary's impulse over the sub-steps, as a mean force over the whole step.
+  // The dynamic bodies move once, over the whole step, with the fluid's force of the step before
+  // (docs/physics.md, "A dynamic body's step"); the step's sub-steps see them where they land.
+  if (rigid_.any_dynamic()) move_bodies(dt);
+
+  // The boundary's impulse over the sub-steps, as a mean force over the whole step, in all and
+  // by body.
   impulse_ = angular_impulse_ = glm::dvec3(0.0);
+  for (std::size_t b = 0; b < body_impulse_.size(); ++b) body_impulse_[b] = body_angular_impulse_[b] = glm::dvec3(0.0);
   dt_ = dt / n;
   for (int k = 0; k < n; ++k) substep(step_number, blow, report);
   force_ = impulse_ / dt;
   torque_ = angular_impulse_ / dt;
+  for (std::size_t b = 0; b < body_impulse_.size(); ++b) {
+    body_force_[b] = body_impulse_[b] / dt;
+    body_torque_[b] = body_angular_impulse_[b] / dt;
+  }
   step_ = step_number;
   return report;
+}
+
+// Steps 1-5 of every dynamic body (scene body k is body k + 1 of the boundary), with F and tau
+// of the last step (zero before the first), then its particles' x_b and v_b. The volumes stay:
+// each body's are its own layer's (init_boundary_volumes), which moves rigidly.
+void ReferenceSolver::move_bodies(double dt) {
+  const std::vector<glm::dvec3> force(body_force_.begin() + 1, body_force_.end());
+  const std::vector<glm::dvec3> torque(body_torque_.begin() + 1, body_torque_.end());
+  rigid_.advance(dt, force, torque);
+  rigid_.place_particles(xb_, ub_);
 }
 
 // Steps 1-9 once, with dt_.

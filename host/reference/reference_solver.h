@@ -3,6 +3,7 @@
 // scene description, and is the oracle both backends are compared with. Slow on purpose.
 #pragma once
 
+#include "reference/reference_rigid_bodies.h"
 #include "reference/reference_wind.h"
 #include "scene/sampling.h"
 #include "scene/scene.h"
@@ -10,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace dfpbf::reference {
@@ -82,6 +84,16 @@ class ReferenceSolver {
   // torque = sum_b x_b x J_b / dt. Zero before the first step.
   glm::dvec3 boundary_force() const { return force_; }
   glm::dvec3 boundary_torque() const { return torque_; }
+  // The same split by body (docs/physics.md, "Forces on bodies"): body 0 the container, body
+  // k + 1 scene.bodies[k]; the torque about the origin; over the last step(), zero before the
+  // first. Throws std::out_of_range for a body the scene does not have.
+  glm::dvec3 body_force(std::size_t body) const { return body_force_.at(body); }
+  glm::dvec3 body_torque(std::size_t body) const { return body_torque_.at(body); }
+  // The body of each boundary particle (InitialState::boundary_bodies; all 0 where it is empty).
+  const std::vector<std::uint32_t>& boundary_bodies() const { return body_of_; }
+  // One a scene body, in scene order (docs/physics.md, "Rigid bodies"): a dynamic body's pose and
+  // motion after the last step()'s body step, a static one's initial pose at rest.
+  const std::vector<ReferenceBodyState>& bodies() const { return rigid_.states(); }
   const std::vector<std::vector<int>>& fluid_neighbours() const { return nf_; }
   const std::vector<std::vector<int>>& boundary_neighbours() const { return nb_; }
   double fluid_volume() const { return volume_; }
@@ -102,6 +114,7 @@ class ReferenceSolver {
   void init_particle_arrays();
   void init_lattice_constants();                   // volume_, epsilon_, lattice_alpha_magnitude_
   double calibrate_boundary_volume_scale() const;  // needs h_ and volume_ set
+  void init_boundary_bodies(const InitialState& initial);  // body_of_ and the per-body sums
   void init_boundary_volumes();                    // gamma_ and vb_
   // eq. (12) for the given multipliers (s_corr where the scene asks for it), and eq. (13) with
   // the container clamp: x*_i += (1 + omega) dx_i.
@@ -109,8 +122,14 @@ class ReferenceSolver {
   // The boundary's part of fluid particle i's correction for the multiplier lambda (eqs. 12 and
   // 20): push = sum_b V_b lambda grad W_ib, each term also added to `sum` in turn (the order of
   // the equations' sums), and its moment sum_b x_b x (V_b lambda grad W_ib) about the origin.
+  // The same terms are also summed by the body of b (`bodies`, in the order first met).
+  struct BodyPush {
+    std::uint32_t body = 0;
+    glm::dvec3 push{0.0}, moment{0.0};
+  };
   struct BoundaryPush {
     glm::dvec3 push{0.0}, moment{0.0};
+    std::vector<BodyPush> bodies;
   };
   BoundaryPush boundary_push(std::size_t i, double lambda, glm::dvec3& sum) const;
   // Adds the reaction of what the boundary did to one fluid particle (p times `scale`) to this
@@ -118,6 +137,7 @@ class ReferenceSolver {
   void add_boundary_reaction(const BoundaryPush& p, double scale);
   // The step driver (reference_solver.cpp).
   void substep(long step_number, const PulseCounter::Blow& blow, ReferenceStepReport& report);
+  void move_bodies(double dt);                              // the rigid bodies' step, before step 1
   void predict();                                           // step 1
   void solve_density(ReferenceStepReport& report);          // step 4's loop
   void solve_velocity(ReferenceStepReport& report);         // step 8's loop
@@ -130,6 +150,10 @@ class ReferenceSolver {
   std::vector<glm::dvec3> x_, xp_, v_, xb_, ub_;
   glm::dvec3 impulse_{0.0}, angular_impulse_{0.0};  // on the boundary, this step so far
   glm::dvec3 force_{0.0}, torque_{0.0};             // of the last step
+  std::vector<std::uint32_t> body_of_;              // body id of each boundary particle
+  std::vector<glm::dvec3> body_impulse_, body_angular_impulse_;  // by body, this step so far
+  std::vector<glm::dvec3> body_force_, body_torque_;             // by body, of the last step
+  ReferenceRigidBodies rigid_;
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
   std::vector<double> carried_, multiplier_sum_;  // the warm start's, by particle
   std::vector<std::vector<int>> nf_, nb_;

@@ -3,6 +3,7 @@
 // documented: block by block, within a block x varies fastest, then y, then z.
 #include "scene/sampling.h"
 
+#include "scene/body_sampling.h"
 #include "scene/scene_loader.h"
 
 #include <algorithm>
@@ -178,6 +179,10 @@ InitialState sample_scene(const Scene& scene) {
                      "or particle_radius smaller");
   }
   state.boundary_positions = sample_box_surface(scene.container, scene.boundary_spacing * scene.particle_radius);
+  state.boundary_bodies.assign(state.boundary_positions.size(), 0u);
+  sample_bodies(scene, state);
+  if (state.fluid_positions.empty())
+    throw SceneError(scene.source_path + ": key 'bodies': the bodies take every fluid particle of the blocks");
   return state;
 }
 

@@ -3,7 +3,10 @@
 // identical (docs/scenes.md, "Sampling").
 #pragma once
 
+#include "scene/mesh.h"
 #include "scene/scene.h"
+
+#include <glm/mat3x3.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -23,11 +26,31 @@ struct BlockSample {
   double block_volume = 0.0;     // of the block's box, m^3
 };
 
+// One rigid body as sampled (body_sampling.h): its placed mesh and, for the dynamics, its mass
+// properties at t = 0, and where its boundary particles are.
+struct BodySample {
+  std::string name;
+  bool dynamic = false;
+  TriangleMesh mesh;             // placed: world coordinates at t = 0
+  double volume = 0.0;           // of the mesh, m^3
+  double mass = 0.0;             // kg (density times volume)
+  glm::dvec3 centre{0.0};        // centre of mass at t = 0
+  glm::dmat3 inertia{0.0};       // about the centre, world axes at t = 0, kg m^2
+  glm::dvec3 velocity{0.0}, angular_velocity{0.0};
+  double friction = 0.5;
+  std::size_t first = 0;         // its boundary particles: boundary_positions[first, first + count)
+  std::size_t count = 0;
+};
+
 struct InitialState {
   std::vector<glm::dvec3> fluid_positions;
   std::vector<glm::dvec3> fluid_velocities;
+  // The container's lattice first (body 0), then each rigid body's samples (body k + 1 for
+  // scene.bodies[k]).
   std::vector<glm::dvec3> boundary_positions;
+  std::vector<uint32_t> boundary_bodies;  // one a boundary particle
   std::vector<BlockSample> blocks;  // one entry a scene block, in file order
+  std::vector<BodySample> bodies;   // one a scene body, in file order
 };
 
 // One axis of the scene's fluid lattice: point k lies at origin + k * spacing, 0 <= k < count.

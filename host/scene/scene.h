@@ -30,6 +30,26 @@ struct FluidBlock {
   glm::dvec3 velocity{0.0};
 };
 
+// A rigid body (paper section 4.2; docs/scenes.md, "bodies"): a closed triangle mesh placed in the
+// container, sampled by Poisson-disk sampling into one layer of boundary particles. A static body
+// never moves (the lighthouse); a dynamic one moves with the fluid's force and torque on it, its
+// weight and its contacts with the container and the static bodies (docs/physics.md, "Rigid
+// bodies").
+struct RigidBodySettings {
+  std::string name;                   // for bodies.csv and the run's log; default "body<i>"
+  std::string mesh;                   // the OBJ file as the scene writes it
+  std::string mesh_path;              // the file to read: relative names from the scene file's folder
+  glm::dvec3 position{0.0};           // translation of the mesh, m
+  glm::dvec3 rotation{0.0};           // degrees about x, then y, then z (applied after scale)
+  double scale = 1.0;                 // uniform scale of the mesh's coordinates
+  bool dynamic = false;
+  double density = 1000.0;            // kg/m^3 of the solid (dynamic bodies)
+  glm::dvec3 velocity{0.0};           // initial velocity of the centre of mass, m/s
+  glm::dvec3 angular_velocity{0.0};   // initial angular velocity, rad/s
+  double friction = 0.5;              // Coulomb coefficient of its contacts
+  int seed = 1;                       // of the surface sampling
+};
+
 struct SolverSettings {
   // The time-step method by name (host/engine/method_registry.cpp lists them with their
   // defaults; the reference has a counterpart for each, host/reference/reference_methods.cpp).
@@ -95,6 +115,7 @@ struct Scene {
   // Keep predicted positions one radius inside the container after each density iteration.
   bool clamp_to_container = true;
   std::vector<FluidBlock> fluid_blocks;
+  std::vector<RigidBodySettings> bodies;  // none unless the scene has a "bodies" array
   WindSettings wind;                // off unless the scene has a wind section
   SolverSettings solver;
   TimeSettings time;
@@ -103,6 +124,11 @@ struct Scene {
 
   double support_radius() const { return 4.0 * particle_radius; }
   double lattice_spacing() const { return 2.0 * particle_radius; }
+  bool has_dynamic_bodies() const {
+    for (const RigidBodySettings& b : bodies)
+      if (b.dynamic) return true;
+    return false;
+  }
 };
 
 }  // namespace dfpbf

@@ -224,5 +224,7 @@ Section<WindSettings> wind_section();
 Section<WindPulse> pulse_section();
 Section<RenderSettings> render_section();
 Section<RenderCamera> camera_section();
+// scene_keys_bodies.cpp.
+Section<RigidBodySettings> body_section();
 
 }  // namespace dfpbf::keys

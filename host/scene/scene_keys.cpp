@@ -319,6 +319,11 @@ Declarations declare_all() {
                           "\"velocity\": [x, y, z]}",
                           "required", "the water at t = 0: one block or more");
   d.block = block_section();
+  d.bodies = section_info("bodies", "array", Need::optional,
+                          "an array of bodies {\"mesh\": \"file.obj\", \"position\": [x, y, z], ...}", "`[]`: none",
+                          "rigid bodies, static or dynamic, sampled into boundary particles "
+                          "([physics.md, rigid bodies](physics.md#rigid-bodies))");
+  d.body = body_section();
   d.wind = wind_section();
   d.pulse = pulse_section();
   d.solver = solver_section();
@@ -348,6 +353,9 @@ SchemaNode build_schema() {
   SchemaNode element = node_of(d.block);
   element.name = "[]";
   root.children.push_back(SchemaNode{"fluid_blocks", SchemaNode::array, &d.blocks, {element}});
+  SchemaNode body = node_of(d.body);
+  body.name = "[]";
+  root.children.push_back(SchemaNode{"bodies", SchemaNode::array, &d.bodies, {body}});
   SchemaNode wind = node_of(d.wind);
   wind.children.push_back(node_of(d.pulse));
   root.children.push_back(wind);

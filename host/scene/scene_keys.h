@@ -88,6 +88,8 @@ struct Declarations {
   Section<Scene> boundary;       // members of Scene itself
   KeyInfo blocks;                // "fluid_blocks": the array
   Section<FluidBlock> block;     // "fluid_blocks[i]": one element
+  KeyInfo bodies;                // "bodies": the array
+  Section<RigidBodySettings> body;  // "bodies[i]": one element
   Section<WindSettings> wind;
   Section<WindPulse> pulse;      // "wind.pulse": keys of two groups, "seconds" and "steps"
   Section<SolverSettings> solver;

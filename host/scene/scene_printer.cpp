@@ -95,6 +95,11 @@ ordered_json scene_to_json(const Scene& s) {
   ordered_json blocks = ordered_json::array();
   for (const FluidBlock& b : s.fluid_blocks) blocks.push_back(write_keys(d.block, b));
   j["fluid_blocks"] = blocks;
+  if (!s.bodies.empty()) {
+    ordered_json bodies = ordered_json::array();
+    for (const RigidBodySettings& b : s.bodies) bodies.push_back(write_keys(d.body, b));
+    j["bodies"] = bodies;
+  }
   j["wind"] = write_wind(s.wind);
   j["solver"] = write_keys(d.solver, s.solver);
   j["time"] = write_keys(d.time, s.time);

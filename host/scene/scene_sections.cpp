@@ -4,10 +4,13 @@
 // as an empty one, so that its keys take their defaults, the method's omega included.
 #include "scene/scene_reader.h"
 
+#include "scene/mesh.h"
+#include "scene/mesh_properties.h"
 #include "scene/precision_bounds.h"
 #include "scene/scene_size.h"
 #include "scene/time_bounds.h"
 
+#include <filesystem>
 #include <optional>
 
 namespace dfpbf::loader {
@@ -92,6 +95,56 @@ void read_blocks(Reader& rd, const json& root, const Box* container, const doubl
       read_block(rd, (*blocks)[i], info.path + "[" + std::to_string(i) + "]", container, radius, scene);
     }
   }
+}
+
+// A relative mesh name is the scene file's neighbour, so that a scene and its meshes move together.
+std::string mesh_file(const std::string& scene_origin, const std::string& mesh) {
+  const std::filesystem::path m(mesh);
+  if (m.is_absolute()) return mesh;
+  return (std::filesystem::path(scene_origin).parent_path() / m).lexically_normal().string();
+}
+
+// One body: its keys, then its mesh: readable, closed, consistently oriented, and once placed
+// inside the container (container: null where it is broken).
+void read_body(Reader& rd, const json& bj, const std::string& p, std::size_t index, const Box* container,
+               Scene& scene) {
+  const auto& sec = declarations().body;
+  if (!bj.is_object()) {
+    rd.fail(p, sec.info.allowed, bj);
+    return;
+  }
+  RigidBodySettings body;
+  if (!read_keys(rd, bj, p, sec.keys, body).failed.empty()) return;
+  if (body.name.empty()) body.name = "body" + std::to_string(index + 1);
+  body.mesh_path = mesh_file(rd.origin(), body.mesh);
+  try {
+    TriangleMesh mesh = load_obj_mesh(body.mesh_path);
+    check_closed_and_oriented(mesh, body.mesh_path);
+    mesh = placed(mesh, MeshPlacement{body.position, body.rotation, body.scale});
+    const MeshBounds bounds = mesh_bounds(mesh);
+    const glm::dvec3 lo = bounds.min, hi = bounds.max;
+    if (container && !(above_on_every_axis(lo, container->min - 1e-12) && above_on_every_axis(container->max + 1e-12, hi))) {
+      rd.fail_text(p, "expected the placed mesh inside the container " + fmt_box(container->min, container->max) +
+                          ", got one spanning " + fmt_box(lo, hi) + " (see position, rotation and scale)");
+      return;
+    }
+  } catch (const MeshError& e) {
+    rd.fail_text(p + ".mesh", e.what());
+    return;
+  }
+  scene.bodies.push_back(body);
+}
+
+void read_bodies(Reader& rd, const json& root, const Box* container, Scene& scene) {
+  const keys::KeyInfo& info = declarations().bodies;
+  const json* bodies = Reader::member(root, info.name());
+  if (!bodies) return;
+  if (!bodies->is_array()) {
+    rd.fail(info.path, info.allowed, *bodies);
+    return;
+  }
+  for (std::size_t i = 0; i < bodies->size(); ++i)
+    read_body(rd, (*bodies)[i], info.path + "[" + std::to_string(i) + "]", i, container, scene);
 }
 
 // Giving keys of both forms is an error; a form's keys are all required.
@@ -205,6 +258,7 @@ Scene read_scene(const json& root, const std::string& origin, const std::vector<
   read_optional(rd, root, d.boundary, scene);
   read_blocks(rd, root, container_ok ? &scene.container : nullptr,
               top.ok("particle_radius") ? &scene.particle_radius : nullptr, scene);
+  read_bodies(rd, root, container_ok ? &scene.container : nullptr, scene);
   read_wind(rd, root, container_ok ? std::optional<double>(scene.container.min.z) : std::nullopt, scene.wind);
   read_optional(rd, root, d.solver, scene.solver);
   if (const json* t = rd.section(root, d.time.info)) read_keys(rd, *t, d.time.info.path, d.time.keys, scene.time);

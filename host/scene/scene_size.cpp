@@ -3,6 +3,8 @@
 // but are computed in double, where a radius of 1e-9 m or a box of 1e30 m only gives large numbers.
 #include "scene/scene_size.h"
 
+#include "scene/mesh.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -52,6 +54,28 @@ double boundary_count(const Box& box, double d) {
     n[a] = (e > 0.0 && d > 0.0) ? std::max(std::ceil(e / d - 1e-9), 1.0) : 1.0;
   }
   return 2.0 * (n[0] * n[1] + n[1] * n[2] + n[2] * n[0]) + 2.0;
+}
+
+// The bodies' boundary particles, roughly (body_sampling.h): Poisson-disk samples no two closer
+// than b = boundary.spacing r cover at most what a hexagonal packing would, one a (sqrt 3 / 2) b^2
+// = 0.87 b^2 of surface. The area is the placed mesh's (the sampled surface, moved inwards by r,
+// is a little smaller), so the count errs high: on the shipped scenes the sampler's dart throwing
+// takes 2.3 to 2.7 times fewer, and tests/test_scene_size.cpp holds the estimate within 1 to 3
+// times the count. A mesh that cannot be read counts nothing: the loader has refused it already
+// (scene_sections.cpp, read_body).
+double body_count_estimate(const Scene& scene) {
+  const double b = scene.boundary_spacing * scene.particle_radius;
+  if (!(b > 0.0)) return 0.0;
+  double total = 0.0;
+  for (const RigidBodySettings& body : scene.bodies) {
+    try {
+      const TriangleMesh mesh =
+          placed(load_obj_mesh(body.mesh_path), MeshPlacement{body.position, body.rotation, body.scale});
+      total += mesh_area(mesh) / (0.87 * b * b);
+    } catch (const MeshError&) {
+    }
+  }
+  return total;
 }
 
 // make_solver_grid: cells of edge h (1 + 1e-4) over the container, plus two margin cells on each
@@ -126,7 +150,8 @@ bool over(double value, double lim) { return lim > 0.0 && !(value <= lim); }
 SceneSize estimate_scene_size(const Scene& scene) {
   SceneSize z;
   z.fluid_particles = fluid_upper_bound(scene);
-  z.boundary_particles = boundary_count(scene.container, scene.boundary_spacing * scene.particle_radius);
+  z.boundary_particles = boundary_count(scene.container, scene.boundary_spacing * scene.particle_radius) +
+                         body_count_estimate(scene);
   z.grid_cells = grid_cell_count(scene);
   z.fluid_neighbour_entries = kFluidNeighbours * z.fluid_particles;
   z.host_bytes = kBytesPerFluid * z.fluid_particles + kBytesPerBoundary * z.boundary_particles +
@@ -198,7 +223,8 @@ std::optional<SceneProblem> size_problem(const Scene& scene, const SceneSize& z,
   add(memory_over, "memory");
 
   std::string text = lead + " would need about " + about(z.fluid_particles) + " fluid particles (fluid_blocks), " +
-                     about(z.boundary_particles) + " boundary particles (container, boundary.spacing), " +
+                     about(z.boundary_particles) + " boundary particles (container, " +
+                     (scene.bodies.empty() ? "" : "bodies, ") + "boundary.spacing), " +
                      about(z.grid_cells) + " grid cells of h = 4r (container) and about " + gib(z.host_bytes) +
                      " of memory (an estimate for the CPU backend); too much: " + exceeded +
                      ". This engine holds at most " + limit(l.max_particles) + " particles of each kind, " +

@@ -14,7 +14,8 @@ namespace dfpbf {
 
 struct SceneSize {
   double fluid_particles = 0.0;     // an upper bound on the count sample_scene gives
-  double boundary_particles = 0.0;  // the count sample_box_surface gives (box_surface_count)
+  double boundary_particles = 0.0;  // the container's exact count (box_surface_count) plus a rough, high
+                                    // count of the bodies' samples (area / (0.87 b^2))
   double grid_cells = 0.0;          // cells of the neighbour grid (make_solver_grid)
   double fluid_neighbour_entries = 0.0;  // entries of the fluid neighbour lists, about 30 a particle
   double host_bytes = 0.0;          // an estimate of the CPU backend's memory, host side included

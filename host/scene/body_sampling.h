@@ -1,0 +1,18 @@
+// Turns the scene's rigid bodies into boundary particles (paper section 4.2): each mesh, placed,
+// moved inwards by one particle radius and Poisson-disk sampled at the boundary spacing, so that
+// the fluid, which keeps about a radius from a boundary particle layer, meets the mesh's own
+// surface (docs/physics.md, "Rigid bodies"). Used by the engine and the reference alike.
+#pragma once
+
+#include "scene/sampling.h"
+#include "scene/scene.h"
+
+namespace dfpbf {
+
+// Appends every body's samples to state.boundary_positions (body ids to boundary_bodies) and its
+// description to state.bodies. Throws SceneError naming the scene and the body's key where a mesh
+// cannot be read or sampled. Fluid particles whose lattice point lies inside a body (or within
+// 1.5 r of its samples) are removed, so that a body placed in the water displaces it.
+void sample_bodies(const Scene& scene, InitialState& state);
+
+}  // namespace dfpbf

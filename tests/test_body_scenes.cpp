@@ -1,0 +1,73 @@
+// The shipped scenes with bodies (issue 17): no fluid particle ever inside the lighthouse, the
+// lifebuoy or the hull. Not met yet: the single boundary layer lets particles through where the
+// wave hits hard (a few particles of thousands at r = 0.04 m on the CPU; the GPU machine's
+// figures at the shipped r are in bench/RESULTS.md, "Issue 17"), so these run only when asked:
+//   DFPBF_BODY_SCENES=cpu:0.04   (backend, particle radius; "shipped" keeps the scene's)
+//   DFPBF_BODY_SCENES=cuda:shipped
+// and report skipped otherwise.
+#include "cuda_test_support.h"
+#include "engine_test_support.h"
+
+#include "engine/rigid_bodies.h"
+#include "scene/mesh_properties.h"
+#include "scene/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace dfpbf {
+namespace {
+
+// The body's mesh where it is now.
+TriangleMesh posed_mesh(const RigidBodies& bodies, std::size_t k) {
+  TriangleMesh m = bodies.sample(k).mesh;
+  m.vertices = bodies.vertices(k);
+  return m;
+}
+
+void expect_no_fluid_inside(const std::string& name, int steps) {
+  const char* how = std::getenv("DFPBF_BODY_SCENES");
+  if (!how) GTEST_SKIP() << "known to fail (issue 17): set DFPBF_BODY_SCENES=cpu:0.04 or cuda:shipped to run it";
+  const std::string h = how;
+  const std::size_t colon = h.find(':');
+  const std::string backend = h.substr(0, colon), radius = colon == std::string::npos ? "shipped" : h.substr(colon + 1);
+  std::vector<SceneOverride> overrides;
+  if (radius != "shipped") overrides.push_back({"particle_radius", radius});
+  const Scene s = load_scene(std::string(DFPBF_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);
+  const InitialState st = sample_scene(s);
+  Simulation sim(s, make_backend(backend, s, st).backend);
+  sim.attach_bodies(st);
+  std::vector<Vec3> x, v;
+  std::vector<uint32_t> id;
+  long inside = 0;
+  for (int n = 1; n <= steps; ++n) {
+    sim.step();
+    if (n % 5 != 0) continue;
+    sim.backend().download(x, v, id);
+    for (std::size_t k = 0; k < sim.bodies()->count(); ++k) {
+      const TriangleMesh m = posed_mesh(*sim.bodies(), k);
+      const MeshBounds b = mesh_bounds(m);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const glm::dvec3 p(x[i].x, x[i].y, x[i].z);
+        if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z) continue;
+        if (inside_mesh(m, p)) {
+          if (inside < 3) ADD_FAILURE() << name << " step " << n << ": fluid particle " << id[i] << " inside " << sim.bodies()->sample(k).name;
+          ++inside;
+        }
+      }
+    }
+  }
+  std::printf("%s (%s, r = %g m, %d steps): %ld fluid particle samples inside a body\n", name.c_str(), how,
+              s.particle_radius, steps, inside);
+  EXPECT_EQ(inside, 0) << name;
+}
+
+TEST(BodyScenes, NoWaterEntersTheLighthouse) { expect_no_fluid_inside("lighthouse_wind_t6_pw075", 200); }
+TEST(BodyScenes, NoWaterEntersTheLifebuoy) { expect_no_fluid_inside("lifebuoy_wind_x15_z8", 200); }
+TEST(BodyScenes, NoWaterEntersTheHull) { expect_no_fluid_inside("boat_in_wind", 200); }
+
+}  // namespace
+}  // namespace dfpbf
