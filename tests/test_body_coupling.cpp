@@ -11,8 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace dfpbf {
 namespace {
@@ -109,9 +107,6 @@ Settled run_cube(double density, double start_bottom, double depth, double heigh
     double bottom = 1e9;
     for (const glm::dvec3& p : bodies.vertices(0)) bottom = std::min(bottom, p.z);
     out.lowest_bottom = std::min(out.lowest_bottom, bottom);
-    if (std::getenv("DFPBF_TRACE") && (n < 30 || n % 20 == 0))
-      std::printf("  step %ld: bottom %.4f vz %.4f Fz %.2f (weight %.2f)\n", n, bottom, bodies.state(0).velocity.z,
-                  sim.body_forces().at(1).force[2], out.weight);
     if (n <= from) continue;
     sim.backend().download(x, v, id);
     out.mean_bottom += bottom;
