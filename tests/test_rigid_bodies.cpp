@@ -62,7 +62,11 @@ TEST(RigidBodies, InsetTorusShrinksItsTubeByTheDistance) {
   const MeshBounds a = mesh_bounds(torus), b = mesh_bounds(in);
   EXPECT_NEAR(a.max.x - b.max.x, 0.02, 0.002);
   EXPECT_NEAR(a.max.z - b.max.z, 0.02, 0.002);
-  EXPECT_GT(mesh_volume(in), 0.0);
+  // The tube's cross-section, a 16-gon of inradius 0.07 cos(pi/16) m, loses 0.02 m of its
+  // inradius: the volume goes with its square (the ring's length stays).
+  const double inradius = 0.07 * std::cos(M_PI / 16.0);
+  const double expected = std::pow((inradius - 0.02) / inradius, 2.0);
+  EXPECT_NEAR(mesh_volume(in) / mesh_volume(torus), expected, 0.02 * expected);
 }
 
 TEST(RigidBodies, WindingNumberTellsInsideFromOutside) {
@@ -116,6 +120,15 @@ TEST(RigidBodies, RefusesAnOpenMeshNamingTheFileAndTheEdge) {
   body["mesh"] = path;
   test::expect_scene_error([&] { test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.05, body)); },
                            {"bodies[0].mesh", "open_box.obj", "not closed: edge"}, test::scene_origin_in_scenes());
+}
+
+TEST(RigidBodies, RefusesAMeshThinnerThanTwoRadii) {
+  // The lifebuoy at a fifth of its size: a tube 0.014 m in radius, thinner than 2r = 0.05 m.
+  nlohmann::json body = box_body(0.5, 0.5, 0.5, 0.2, true);
+  body["mesh"] = "meshes/lifebuoy.obj";
+  const Scene s = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.025, body));
+  test::expect_scene_error([&] { sample_scene(s); }, {"bodies[0].mesh", "too thin for particle_radius"},
+                           test::scene_origin_in_scenes());
 }
 
 TEST(RigidBodies, RefusesABodyOutsideTheContainer) {

@@ -228,6 +228,7 @@ def make_lighthouse():
 
 HULL_LENGTH, HULL_HALF_WIDTH, HULL_DEPTH = 1.2, 0.225, 0.25
 HULL_STATIONS, HULL_POINTS = 24, 13  # 13 points: one on the keel (y = 0), 6 either side
+BOW_SHARE = 0.3  # the blunt bow's half-width as a share of the beam's: thicker than 2r of the shipped scenes
 
 
 def hull_station(t):
@@ -237,14 +238,14 @@ def hull_station(t):
     elif t < 0.55:
         f = 1.0
     else:
-        f = max(0.0, 1.0 - ((t - 0.55) / 0.45) ** 2)    # pointed bow
+        f = max(BOW_SHARE, 1.0 - ((t - 0.55) / 0.45) ** 2)  # a blunt bow
     if t < 0.2:
         keel = 0.03 * ((0.2 - t) / 0.2) ** 2             # slight rise to the transom
     elif t <= 0.6:
         keel = 0.0
     else:
         keel = 0.10 * ((t - 0.6) / 0.4) ** 2             # rocker toward the bow
-    v_ness = 0.15 + 0.75 * t                             # round U aft, V forward
+    v_ness = 0.15 + 0.35 * t                             # round U aft, a little V forward
     return HULL_HALF_WIDTH * f, keel, v_ness
 
 
@@ -260,33 +261,33 @@ def hull_point(x, half_width, keel, v_ness, k):
 
 def make_boat_hull():
     m = Mesh("boat_hull.obj")
-    m.what = ("boat hull, %d stations x %d points, pointed bow at +x, flat transom at -x, "
-              "flat deck at z = %g" % (HULL_STATIONS, HULL_POINTS, HULL_DEPTH))
+    m.what = ("boat hull, %d stations x %d points, blunt bow at +x (%g of the beam), flat transom at -x, "
+              "flat deck at z = %g" % (HULL_STATIONS, HULL_POINTS, BOW_SHARE, HULL_DEPTH))
     last = HULL_POINTS - 1
     stations = []
     for i in range(HULL_STATIONS):
         t = i / (HULL_STATIONS - 1)
         x = -HULL_LENGTH / 2.0 + HULL_LENGTH * t
         hw, keel, v_ness = hull_station(t)
-        if i == HULL_STATIONS - 1:
-            # the bow: the section closes to the stem, a vertical line at y = 0; point k and
-            # point last - k are one vertex (welded)
-            stem = [m.vert(*hull_point(x, 0.0, keel, v_ness, k)) for k in range(last // 2 + 1)]
-            stations.append([stem[min(k, last - k)] for k in range(HULL_POINTS)])
-        else:
-            stations.append([m.vert(*hull_point(x, hw, keel, v_ness, k)) for k in range(HULL_POINTS)])
+        stations.append([m.vert(*hull_point(x, hw, keel, v_ness, k)) for k in range(HULL_POINTS)])
     for i in range(HULL_STATIONS - 1):
         a, b = stations[i], stations[i + 1]
         for k in range(last):                    # the hull skin, port to starboard
             m.quad(a[k], b[k], b[k + 1], a[k + 1])
-        m.quad(a[0], a[last], b[last], b[0])     # the deck (one triangle at the bow)
-    # the transom: a fan around a centre vertex (the section is convex, so this is star-shaped)
-    stern = stations[0]
-    _, keel, _ = hull_station(0.0)
-    centre = m.vert(-HULL_LENGTH / 2.0, 0.0, (keel + HULL_DEPTH) / 2.0)
-    for k in range(last):
-        m.tri(centre, stern[k], stern[k + 1])
-    m.tri(centre, stern[last], stern[0])
+        m.quad(a[0], a[last], b[last], b[0])     # the deck
+    # the transom and the blunt bow: each a fan around a centre vertex (the sections are convex,
+    # so these are star-shaped); the bow's faces +x, so its fan runs the other way
+    for t, forward in ((0.0, False), (1.0, True)):
+        section = stations[-1] if forward else stations[0]
+        _, keel, _ = hull_station(t)
+        x = HULL_LENGTH / 2.0 if forward else -HULL_LENGTH / 2.0
+        centre = m.vert(x, 0.0, (keel + HULL_DEPTH) / 2.0)
+        ring = [(section[k], section[(k + 1) % HULL_POINTS]) for k in range(HULL_POINTS)]
+        for p, q in ring:
+            if forward:
+                m.tri(centre, q, p)
+            else:
+                m.tri(centre, p, q)
     return m, None, None
 
 

@@ -10,18 +10,8 @@ namespace dfpbf {
 
 ContactObstacles::ContactObstacles(const glm::dvec3& container_min, const glm::dvec3& container_max, double radius,
                                    std::vector<glm::dvec3> static_particles)
-    : min_(container_min), max_(container_max), radius_(radius), static_(std::move(static_particles)) {
-  for (std::size_t k = 0; k < static_.size(); ++k) cells_[key(cell_of(static_[k]))].push_back(k);
-}
-
-glm::ivec3 ContactObstacles::cell_of(const glm::dvec3& p) const {
-  return glm::ivec3(glm::floor(p / (2.0 * radius_)));
-}
-
-long long ContactObstacles::key(const glm::ivec3& c) {
-  return (static_cast<long long>(c.x) * 73856093LL) ^ (static_cast<long long>(c.y) * 19349663LL) ^
-         (static_cast<long long>(c.z) * 83492791LL);
-}
+    : min_(container_min), max_(container_max), radius_(radius), static_(std::move(static_particles)),
+      near_(static_, 0, 2.0 * radius) {}
 
 std::vector<Contact> ContactObstacles::find(const std::vector<glm::dvec3>& vertices,
                                             const std::vector<glm::dvec3>& particles) const {
@@ -41,19 +31,13 @@ std::vector<Contact> ContactObstacles::find(const std::vector<glm::dvec3>& verti
   const double reach = 2.0 * radius_;
   for (const glm::dvec3& p : particles) {
     // The nearest static particle within 2r (the first of equal distances in their order).
-    const glm::ivec3 c = cell_of(p);
     double best = std::numeric_limits<double>::infinity();
     std::size_t nearest = 0;
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        for (int k = -1; k <= 1; ++k) {
-          const auto it = cells_.find(key(c + glm::ivec3(i, j, k)));
-          if (it == cells_.end()) continue;
-          for (std::size_t s : it->second) {
-            const double d = glm::length(p - static_[s]);
-            if (d < best || (d == best && s < nearest)) best = d, nearest = s;
-          }
-        }
+    near_.any_near(p, [&](std::size_t s) {
+      const double d = glm::length(p - static_[s]);
+      if (d < best || (d == best && s < nearest)) best = d, nearest = s;
+      return false;
+    });
     if (best < reach && best > 0.0) out.push_back(Contact{p, (p - static_[nearest]) / best, reach - best});
   }
   return out;

@@ -3,11 +3,12 @@
 // Coulomb friction) and position pushes, so that a body never passes a wall.
 #pragma once
 
+#include "scene/point_hash.h"
+
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstddef>
-#include <unordered_map>
 #include <vector>
 
 namespace dfpbf {
@@ -30,12 +31,10 @@ class ContactObstacles {
   std::vector<Contact> find(const std::vector<glm::dvec3>& vertices, const std::vector<glm::dvec3>& particles) const;
 
  private:
-  glm::ivec3 cell_of(const glm::dvec3& p) const;
-  static long long key(const glm::ivec3& c);
   glm::dvec3 min_, max_;
   double radius_;
   std::vector<glm::dvec3> static_;
-  std::unordered_map<long long, std::vector<std::size_t>> cells_;  // cells of 2r
+  PointHash near_;  // cells of 2r
 };
 
 // The state the contact response changes.

@@ -1,48 +1,18 @@
 #include "scene/body_sampling.h"
 
 #include "scene/mesh_properties.h"
+#include "scene/point_hash.h"
 #include "scene/scene_loader.h"
 #include "scene/surface_sampling.h"
 
 #include <glm/glm.hpp>
 
 #include <cmath>
-#include <unordered_map>
+#include <cstdio>
 
 namespace dfpbf {
 
 namespace {
-
-// The samples of all bodies in cells of the lattice spacing, for "is a fluid point within one
-// spacing of a body's layer".
-class SampleHash {
- public:
-  SampleHash(const std::vector<glm::dvec3>& points, std::size_t first, double cell) : points_(points), cell_(cell) {
-    for (std::size_t k = first; k < points.size(); ++k) cells_[key(cell_of(points[k]))].push_back(k);
-  }
-  bool any_within(const glm::dvec3& p, double d) const {
-    const glm::ivec3 c = cell_of(p);
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        for (int k = -1; k <= 1; ++k) {
-          const auto it = cells_.find(key(c + glm::ivec3(i, j, k)));
-          if (it == cells_.end()) continue;
-          for (std::size_t s : it->second)
-            if (glm::length(points_[s] - p) < d) return true;
-        }
-    return false;
-  }
-
- private:
-  glm::ivec3 cell_of(const glm::dvec3& p) const { return glm::ivec3(glm::floor(p / cell_)); }
-  static long long key(const glm::ivec3& c) {
-    return (static_cast<long long>(c.x) * 73856093LL) ^ (static_cast<long long>(c.y) * 19349663LL) ^
-           (static_cast<long long>(c.z) * 83492791LL);
-  }
-  const std::vector<glm::dvec3>& points_;
-  double cell_;
-  std::unordered_map<long long, std::vector<std::size_t>> cells_;
-};
 
 // Removes the fluid lattice points a body takes: inside its mesh, or nearer than 1.5 r to its
 // boundary particles. A resting fluid keeps 2r (one lattice spacing) from a layer; the lattice
@@ -51,7 +21,8 @@ class SampleHash {
 // r on average, into which a body placed in the water first falls).
 void displace_fluid(const Scene& scene, std::size_t first_body_sample, InitialState& state) {
   const double s = scene.lattice_spacing();
-  const SampleHash near(state.boundary_positions, first_body_sample, s);
+  const std::vector<glm::dvec3>& samples = state.boundary_positions;
+  const PointHash near(samples, first_body_sample, s);
   std::vector<glm::dvec3> x, v;
   std::vector<std::size_t> removed(state.blocks.size(), 0);
   // Block membership follows the listing order of sample_fluid: block by block.
@@ -60,7 +31,7 @@ void displace_fluid(const Scene& scene, std::size_t first_body_sample, InitialSt
     while (left_in_block == 0 && block + 1 < state.blocks.size()) left_in_block = state.blocks[++block].particles;
     --left_in_block;
     const glm::dvec3 p = state.fluid_positions[i];
-    bool taken = near.any_within(p, 0.75 * s);
+    bool taken = near.any_near(p, [&](std::size_t k) { return glm::length(samples[k] - p) < 0.75 * s; });
     for (const BodySample& b : state.bodies) {
       if (taken) break;
       const MeshBounds box = mesh_bounds(b.mesh);
@@ -79,6 +50,24 @@ void displace_fluid(const Scene& scene, std::size_t first_body_sample, InitialSt
   for (std::size_t k = 0; k < state.blocks.size(); ++k) {
     state.blocks[k].particles -= removed[k];
     state.blocks[k].particle_volume = static_cast<double>(state.blocks[k].particles) * s * s * s;
+  }
+}
+
+// A part thinner than 2r has no inside left once moved in by r: its moved vertices come out near
+// (or past) the other side. Each must stay inside, at least r / 4 from the surface (a vertex next
+// to a crease but not on it, moved along its own normal only, may end nearer than r: the per-
+// vertex inset of mesh_properties.h is not an exact offset surface).
+void check_thick_enough(const TriangleMesh& mesh, const TriangleMesh& inset, double r, const std::string& path) {
+  for (std::size_t k = 0; k < inset.vertices.size(); ++k) {
+    const glm::dvec3 p = inset.vertices[k];
+    const double d = distance_to_mesh(mesh, p);
+    if (inside_mesh(mesh, p) && d >= 0.25 * r) continue;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  ": too thin for particle_radius %g m: vertex v%zu moved inwards by r lies %.3g m from the surface%s "
+                  "(every part must be thicker than 2r; scale the mesh up or make r smaller)",
+                  r, k + 1, d, inside_mesh(mesh, p) ? "" : ", outside the mesh");
+    throw MeshError(path + buf);
   }
 }
 
@@ -102,8 +91,9 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     try {
       b.mesh = placed(load_obj_mesh(rb.mesh_path), MeshPlacement{rb.position, rb.rotation, rb.scale});
       check_closed_and_oriented(b.mesh, rb.mesh_path);
-      samples = poisson_disk_surface_samples(inset_mesh(b.mesh, scene.particle_radius), spacing,
-                                             static_cast<uint32_t>(rb.seed));
+      const TriangleMesh inset = inset_mesh(b.mesh, scene.particle_radius);
+      check_thick_enough(b.mesh, inset, scene.particle_radius, rb.mesh_path);
+      samples = poisson_disk_surface_samples(inset, spacing, static_cast<uint32_t>(rb.seed));
     } catch (const MeshError& e) {
       throw SceneError(scene.source_path + ": key '" + key + ".mesh': " + e.what());
     }

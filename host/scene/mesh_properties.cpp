@@ -92,6 +92,10 @@ TriangleMesh inset_mesh(const TriangleMesh& mesh, double distance) {
       const glm::dvec3 axis = v[e];
       d += glm::dot(axis, b[k]) / w[e] * axis;
     }
+    // At most a cube corner's sqrt(3) distance: at a sharper wedge or spike (a bow, a cone's tip)
+    // the planes meet far inside and the vertex would cross the opposite side.
+    const double limit = std::sqrt(3.0) * distance * (1.0 + 1e-9), len = glm::length(d);
+    if (len > limit) d *= limit / len;
     out.vertices[k] += d;
   }
   return out;
@@ -110,6 +114,36 @@ double winding_number(const TriangleMesh& m, const glm::dvec3& p) {
 }
 
 bool inside_mesh(const TriangleMesh& mesh, const glm::dvec3& p) { return winding_number(mesh, p) > 0.5; }
+
+namespace {
+// The point of triangle abc nearest p (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::dvec3 nearest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+}  // namespace
+
+double distance_to_mesh(const TriangleMesh& m, const glm::dvec3& p) {
+  double best = 1e300;
+  for (const auto& t : m.triangles)
+    best = std::min(best, glm::length(p - nearest_on_triangle(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]])));
+  return best;
+}
 
 MeshBounds mesh_bounds(const TriangleMesh& mesh) {
   MeshBounds b{glm::dvec3(1e300), glm::dvec3(-1e300)};

@@ -25,8 +25,11 @@ MassProperties mass_properties(const TriangleMesh& mesh, double density);
 // The surface moved inwards by `distance` (m): each vertex moves so that the planes of the
 // triangles around it move by `distance` along their normals, in the least-squares sense over the
 // directions those normals span (a cube's corner moves along all three axes, a point of a smooth
-// patch along its normal). Exact for convex polyhedra whose vertices join at most three planes;
-// for a curved surface, within the curvature's second order. Same triangles, same orientation.
+// patch along its normal), by at most sqrt(3) distance (a cube's corner; a sharper wedge or spike
+// is cut there). Exact for convex polyhedra whose vertices join at most three planes at angles no
+// sharper than a cube's; for a curved surface, within the curvature's second order. Same
+// triangles; where a part is thinner than 2 distance its vertices cross it (body_sampling.cpp
+// refuses that).
 TriangleMesh inset_mesh(const TriangleMesh& mesh, double distance);
 
 // The generalised winding number of the closed mesh about p: 1 inside, 0 outside (Jacobson et
@@ -34,6 +37,9 @@ TriangleMesh inset_mesh(const TriangleMesh& mesh, double distance);
 // surface. inside_mesh: winding number > 0.5.
 double winding_number(const TriangleMesh& mesh, const glm::dvec3& p);
 bool inside_mesh(const TriangleMesh& mesh, const glm::dvec3& p);
+
+// The distance from p to the nearest point of the surface (brute force over the triangles).
+double distance_to_mesh(const TriangleMesh& mesh, const glm::dvec3& p);
 
 // The axis-aligned bounds of the vertices.
 struct MeshBounds {
