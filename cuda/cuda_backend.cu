@@ -78,6 +78,7 @@ class CudaBackend final : public Backend {
     upload(bv_, b.v);
     upload(bvol_, b.volume);
     upload(bbody_, b.body);
+    upload(bsurface_, b.to_surface);
     upload(boundary_cell_start_, b.cell_start);
     boundary_moving_ = b.moving;
     body_count_ = b.body_count;
@@ -200,6 +201,19 @@ class CudaBackend final : public Backend {
   }
 
   void accumulate_body_impulses(float dt) override;
+  void clamp_to_bodies() override {
+    if (config_.body_clamp_margin <= 0.0f || bsurface_.size() != bx_.size() || n_ == 0) return;
+    const bool keep = config_.collect_body_forces;
+    if (keep) {
+      push_.grow(n_);
+      push_body_.grow(n_);
+      pushed_ = true;
+    }
+    launch_.each(n_,
+                 BodyClampPhase{neighbourhood(), xp_.data(), bsurface_.data(), bbody_.data(), config_.body_clamp_margin,
+                                keep ? push_.data() : nullptr, keep ? push_body_.data() : nullptr},
+                 "body_clamp");
+  }
   std::vector<BodyImpulse> take_body_impulses() override {
     if (!config_.collect_body_forces) return {};
     const std::vector<double> sums = impulse_sum_.take(stream_);
@@ -290,7 +304,7 @@ class CudaBackend final : public Backend {
   };
 
   void check_fits(std::size_t boundary_particles) const;
-  DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_}; }
+  DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_, &bsurface_}; }
   void allocate_fluid(const FluidState& fluid);
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions);
 
@@ -383,7 +397,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<float> carried_, multiplier_sum_;          // the warm start's (cpu_backend.h)
   DeviceBuffer<float> lambda_sum_, velocity_lambda_sum_;  // forces on bodies (cpu_backend.h)
   // The boundary (backend.h, BoundarySet).
-  DeviceBuffer<Vec3> bx_, bv_;
+  DeviceBuffer<Vec3> bx_, bv_, bsurface_;
   DeviceBuffer<float> bvol_;
   DeviceBuffer<uint32_t> bbody_, boundary_cell_start_;
   bool boundary_moving_ = false;
@@ -391,6 +405,9 @@ class CudaBackend final : public Backend {
   RigidBoundaryDevice rigid_;        // where bodies move (set_body_poses)
   BodyImpulseSum impulse_sum_;       // the fluid's impulse on each body, on the device
   DeviceBuffer<Vec3> impulse_, moment_;  // per fluid particle, for one body at a time
+  DeviceBuffer<Vec3> push_;              // the body clamp's pushes of the sub-step (cpu_backend.h)
+  DeviceBuffer<uint32_t> push_body_;
+  bool pushed_ = false;                  // the body clamp ran since the last accumulate
   DeviceBuffer<uint32_t> fluid_offsets_, boundary_offsets_, fluid_indices_, boundary_indices_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
@@ -464,10 +481,12 @@ void CudaBackend::accumulate_body_impulses(float dt) {
     launch_.each_lanes(n_,
                        BoundaryReactionPhase{neighbourhood(), bbody_.data(), body, lambda_sum_.data(),
                                              velocity_lambda_sum_.data(), config_.particle_mass, 1.0f / dt,
-                                             impulse_.data(), moment_.data()},
+                                             impulse_.data(), moment_.data(), pushed_ ? push_.data() : nullptr,
+                                             pushed_ ? push_body_.data() : nullptr},
                        "boundary_reaction");
     impulse_sum_.add(body, impulse_.data(), moment_.data(), n_, stream_);
   }
+  pushed_ = false;
   DFPBF_CUDA_CHECK(cudaMemsetAsync(lambda_sum_.data(), 0, n_ * sizeof(float), stream_));
   DFPBF_CUDA_CHECK(cudaMemsetAsync(velocity_lambda_sum_.data(), 0, n_ * sizeof(float), stream_));
 }
@@ -530,9 +549,9 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
                       bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes();
-  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &impulse_, &moment_}) total += b->bytes();
+  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
-                        &fluid_indices_, &boundary_indices_})
+                        &fluid_indices_, &boundary_indices_, &push_body_})
     total += b->bytes();
   for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &carried_, &multiplier_sum_, &bvol_, &lambda_sum_,
                         &velocity_lambda_sum_})
@@ -550,7 +569,7 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
                            + 3 * sizeof(uint32_t)                  // keys, rank, permutation
                            + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
                            + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
-  const double per_boundary = 2 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, volume, body
+  const double per_boundary = 3 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, to_surface, volume, body
   const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
 }

@@ -22,6 +22,7 @@ struct DeviceBoundaryArrays {
   DeviceBuffer<float>* volume;
   DeviceBuffer<uint32_t>* body;
   DeviceBuffer<uint32_t>* cell_start;
+  DeviceBuffer<Vec3>* to_surface;  // empty where the set has none
 };
 
 class RigidBoundaryDevice {
@@ -42,7 +43,7 @@ class RigidBoundaryDevice {
 
  private:
   uint32_t bodies_ = 0;
-  DeviceBuffer<Vec3> rest_x_, placed_x_, placed_v_;
+  DeviceBuffer<Vec3> rest_x_, placed_x_, placed_v_, rest_surface_, placed_surface_;
   DeviceBuffer<float> rest_volume_;
   DeviceBuffer<uint32_t> rest_body_, fault_;
   DeviceBuffer<BodyPose> poses_;

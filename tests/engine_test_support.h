@@ -47,9 +47,11 @@ inline std::unique_ptr<CpuBackend> make_cpu_backend(const Scene& scene, const In
   const EngineConfig config = make_engine_config(scene);
   std::vector<uint32_t> body = st.boundary_bodies;
   if (body.size() != st.boundary_positions.size()) body.clear();
+  std::vector<Vec3> to_surface = to_vec3s(st.boundary_to_surface);
+  if (to_surface.size() != st.boundary_positions.size()) to_surface.clear();
   return std::make_unique<CpuBackend>(
       config, FluidState{to_vec3s(st.fluid_positions), to_vec3s(st.fluid_velocities)},
-      prepare_boundary(config, BoundaryInput{to_vec3s(st.boundary_positions), {}, std::move(body)}));
+      prepare_boundary(config, BoundaryInput{to_vec3s(st.boundary_positions), {}, std::move(body), std::move(to_surface)}));
 }
 
 // With the scene's rigid bodies attached.

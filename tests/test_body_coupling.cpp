@@ -7,6 +7,8 @@
 #include "scene/mesh_properties.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdio>
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -24,9 +26,9 @@ constexpr double kR = 0.03;    // particle radius: the cube is 5 lattice spacing
 constexpr double kPool = 0.9;
 constexpr double kCubeCentreXY = 0.42;  // faces at 0.27 and 0.57
 
-nlohmann::json cube(double density, double bottom_z) {
+nlohmann::json cube(double density, double bottom_z, int seed = 1) {
   return {{"name", "cube"}, {"mesh", "meshes/box.obj"}, {"position", {kCubeCentreXY, kCubeCentreXY, bottom_z}},
-          {"scale", kSide}, {"dynamic", true}, {"density", density}};
+          {"scale", kSide}, {"dynamic", true}, {"density", density}, {"seed", seed}};
 }
 
 // The water's level from its volume where the cube is not: the fluid particles outside a square
@@ -70,13 +72,18 @@ struct Settled {
 };
 
 // The pool with the cube held still for `settle` seconds (a static body), so that the water around
-// it is at rest, then the cube let go (dynamic) from that state.
+// it is at rest, then the cube let go (dynamic) from that state. Held without the body clamp,
+// which a static body has and a dynamic one does not (docs/physics.md, step 4.7): with it the
+// water settled against the clamp, and the cube let go sank 0.18 m before the water caught up.
 Simulation released_cube(const Scene& s, double settle) {
   InitialState st = sample_scene(s);
   if (settle > 0.0) {
     Scene held = s;
     held.bodies[0].dynamic = false;
-    Simulation pre = test::make_simulation(held);
+    InitialState held_state = sample_scene(held);
+    held_state.boundary_to_surface.clear();
+    Simulation pre(held, test::make_cpu_backend(held, held_state));
+    pre.attach_bodies(held_state);
     for (long n = 0; n < std::lround(settle / s.time.dt); ++n) pre.step();
     std::vector<Vec3> x, v;
     std::vector<uint32_t> id;
@@ -92,8 +99,9 @@ Simulation released_cube(const Scene& s, double settle) {
 }
 
 Settled run_cube(double density, double start_bottom, double depth, double height, double seconds,
-                 double settle = 0.0) {
-  const Scene s = test::parse_in_scenes(test::pool_with_body(kPool, height, depth, kR, cube(density, start_bottom)));
+                 double settle = 0.0, int seed = 1) {
+  const Scene s =
+      test::parse_in_scenes(test::pool_with_body(kPool, height, depth, kR, cube(density, start_bottom, seed)));
   Simulation sim = released_cube(s, settle);
   const RigidBodies& bodies = *sim.bodies();
   const long steps = static_cast<long>(std::lround(seconds / s.time.dt));
@@ -117,20 +125,33 @@ Settled run_cube(double density, double start_bottom, double depth, double heigh
   out.mean_share /= k, out.mean_bottom /= k, out.mean_force_z /= k;
   out.speed = glm::length(bodies.state(0).velocity);
   out.roll_pitch_yaw = roll_pitch_yaw_degrees(bodies.state(0).orientation);
+  std::printf("cube of %g kg/m^3 over the last second: %.4f of its volume under water, bottom at %.4f m (start %.4f, "
+              "lowest %.4f), fluid force %.4f of its weight, speed %.4f m/s at the end\n",
+              density, out.mean_share, out.mean_bottom, start_bottom, out.lowest_bottom, out.mean_force_z / out.weight,
+              out.speed);
   return out;
 }
 
 // Half its density: half its volume under water. (Archimedes fixes the volume; a cube of specific
 // gravity 0.5 is unstable face down, its metacentre below its centre of mass, and rolls towards
-// floating on an edge, so its draft is not half its height.) Issue 17 asks for 5 %; measured at
-// this resolution (the cube 5 lattice spacings on a side): 0.565, 13 % deep, so the test holds the
-// measured band of 15 % until the coupling is more accurate (docs/physics.md, rigid bodies).
+// floating on an edge, so its draft is not half its height.) Issue 17 asks for 5 %. Measured at
+// this resolution (the cube 10 r on a side), with the layer 0.65 r inside the mesh: 0.50-0.63 for
+// sampling seeds 1-4, 0.566 on average (0.565 for seed 1 with the layer r inside). The cube
+// settles on an edge or a corner as its seed's layer lets it, and the share is that of the flat
+// water level far from it, which the waterline's meniscus at this r does not follow; a cube held
+// fully under water takes 0.99-1.02 of rho g V (docs/physics.md, "Sampling"). So the test holds
+// the four seeds' mean to the measured band of 15 % until the floating pose is understood.
 TEST(BodyCoupling, ACubeOfHalfTheWatersDensityFloatsHalfUnderWater) {
   const double depth = 0.45;
-  const Settled r = run_cube(500.0, 0.33, depth, 0.9, 3.0);
-  EXPECT_NEAR(r.mean_share, 0.5, 0.15 * 0.5) << "roll/pitch/yaw " << r.roll_pitch_yaw.x << " " << r.roll_pitch_yaw.y
-                                             << " " << r.roll_pitch_yaw.z;
-  EXPECT_NEAR(r.mean_force_z, r.weight, 0.05 * r.weight);
+  double share = 0.0;
+  const int seeds = 4;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Settled r = run_cube(500.0, 0.33, depth, 0.9, 3.0, 0.0, seed);
+    EXPECT_NEAR(r.mean_force_z, r.weight, 0.05 * r.weight);
+    share += r.mean_share / seeds;
+  }
+  std::printf("mean share under water over %d sampling seeds: %.4f\n", seeds, share);
+  EXPECT_NEAR(share, 0.5, 0.15 * 0.5);
 }
 
 // Twice the water's density: it sinks and rests on the floor, inside the box.
@@ -143,24 +164,25 @@ TEST(BodyCoupling, ACubeOfTwiceTheWatersDensitySinksToTheFloor) {
 
 // The water's density, let go in water at rest (held still for 0.5 s first: let go in water that
 // starts from the lattice it first sinks, as the water's pressure takes a few steps to build while
-// the cube's weight acts from the first). Issue 17 asks that it stay suspended. Measured: the
-// fluid carries its weight to within 5 % on average, but a moving cube gets 5-7 % less than its
-// weight and sinks slowly, to the floor's fluid layer in about 1.2 s, where it stays: this test
-// holds what is measured (its force within 10 % of its weight, never below the floor, never up
-// to the surface) until that is found.
-TEST(BodyCoupling, ACubeOfTheWatersDensityCarriesItsWeightButSinksSlowly) {
+// the cube's weight acts from the first). Issue 17 asks that it stay suspended. Measured with the
+// layer 0.65 r inside the mesh: the fluid carries 1.002 of its weight over the last second and the
+// cube stays within 3 cm (a tenth of its side) of where it was let go (with the layer r inside it
+// sank to the floor's fluid layer in about 1.2 s).
+TEST(BodyCoupling, ACubeOfTheWatersDensityStaysSuspended) {
   const double start = 0.21;
   const Settled r = run_cube(1000.0, start, 0.66, 0.9, 2.0, 0.5);
-  EXPECT_NEAR(r.mean_force_z, r.weight, 0.10 * r.weight);
-  EXPECT_LT(r.mean_bottom, start + 0.25 * kSide) << "it rose";
-  EXPECT_GE(r.lowest_bottom, -1e-9) << "it passed the floor";
+  EXPECT_NEAR(r.mean_force_z, r.weight, 0.05 * r.weight);
+  EXPECT_NEAR(r.mean_bottom, start, 0.15 * kSide) << "it sank or rose";
+  EXPECT_GT(r.lowest_bottom, 0.5 * kSide) << "it reached the floor";
 }
 
 // Gravity off, a cube moving into a free blob of resting water: what the cube loses the water
 // gains. The force on the cube lags one step (docs/physics.md): the comparison leaves the last
 // step's force out of the cube's side.
 TEST(BodyCoupling, ABodyPushedIntoRestingFluidGivesItTheMomentumItLoses) {
-  nlohmann::json j = test::pool_with_body(1.2, 1.2, 0.1, kR, cube(1000.0, 0.4));
+  // The box is large enough that the water does not reach its far wall in the 60 steps (the walls'
+  // share would leave the balance).
+  nlohmann::json j = test::pool_with_body(1.6, 1.2, 0.1, kR, cube(1000.0, 0.4));
   j["gravity"] = {0, 0, 0};
   j["fluid_blocks"] = nlohmann::json::array({{{"min", {0.45, 0.25, 0.25}}, {"max", {1.05, 0.95, 0.95}}}});
   j["bodies"][0]["position"] = {0.2, 0.6, 0.45};
@@ -180,6 +202,8 @@ TEST(BodyCoupling, ABodyPushedIntoRestingFluidGivesItTheMomentumItLoses) {
   double fluid_px = 0.0;
   for (const Vec3& u : v) fluid_px += m * u.x;
   const double body_lost = mass * (1.0 - bodies.state(0).velocity.x) - last_force_x * s.time.dt;
+  std::printf("the cube lost %.4f N s (%.3f of its momentum), the fluid gained %.4f N s\n", body_lost,
+              body_lost / mass, fluid_px);
   EXPECT_GT(body_lost, 0.05 * mass) << "the cube hardly slowed down: it did not reach the water";
   EXPECT_LT(bodies.state(0).velocity.x, 1.0);
   EXPECT_NEAR(fluid_px, body_lost, 0.1 * body_lost) << "the fluid gained " << fluid_px << " N s, the cube lost " << body_lost;

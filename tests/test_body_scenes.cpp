@@ -54,7 +54,10 @@ void expect_no_fluid_inside(const std::string& name, int steps) {
         const glm::dvec3 p(x[i].x, x[i].y, x[i].z);
         if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z) continue;
         if (inside_mesh(m, p)) {
-          if (inside < 3) ADD_FAILURE() << name << " step " << n << ": fluid particle " << id[i] << " inside " << sim.bodies()->sample(k).name;
+          if (inside < 3)
+            ADD_FAILURE() << name << " step " << n << ": fluid particle " << id[i] << " inside "
+                          << sim.bodies()->sample(k).name << " at (" << p.x << ", " << p.y << ", " << p.z << "), "
+                          << distance_to_mesh(m, p) << " m deep";
           ++inside;
         }
       }

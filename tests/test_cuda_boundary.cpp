@@ -26,7 +26,7 @@ Scene resting_column() {
 
 // Two bodies: the floor (1) and the walls and lid (0).
 BoundaryInput floor_and_walls(const InitialState& st) {
-  BoundaryInput b{test::to_vec3s(st.boundary_positions), {}, {}};
+  BoundaryInput b{test::to_vec3s(st.boundary_positions), {}, {}, {}};
   b.body.resize(b.x.size());
   for (std::size_t k = 0; k < b.x.size(); ++k) b.body[k] = b.x[k].z < 0.01f ? 1u : 0u;
   return b;
@@ -100,7 +100,7 @@ TEST(Cuda, MovingBoundaryMatchesTheCpuBackend) {
   Simulation cpu(s, test::make_cpu_backend(s, st));
   for (Simulation* sim : {&gpu, &cpu})
     sim->set_boundary_motion(std::make_unique<UniformBoundaryVelocity>(),
-                             BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}});
+                             BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}, {}});
   for (int step = 0; step < 5; ++step) {
     gpu.step();
     cpu.step();

@@ -25,7 +25,7 @@ std::unique_ptr<CpuBackend> backend_collecting_forces(const Scene& s, const Init
   EngineConfig c = make_engine_config(s);
   c.collect_body_forces = true;
   return std::make_unique<CpuBackend>(c, FluidState{test::to_vec3s(st.fluid_positions), {}},
-                                      prepare_boundary(c, BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}}));
+                                      prepare_boundary(c, BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}, {}}));
 }
 
 double mean_x_velocity(Backend& b) {
@@ -102,7 +102,7 @@ TEST(MovingBoundary, VelocitySolverSeesTheBoundaryVelocity) {
   Simulation moving = test::make_simulation(s);
   auto hook = std::make_unique<UniformBoundaryVelocity>(Vec3{0.5f, 0.0f, 0.0f});
   UniformBoundaryVelocity* seen = hook.get();
-  moving.set_boundary_motion(std::move(hook), BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}});
+  moving.set_boundary_motion(std::move(hook), BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}, {}});
   Simulation resting = test::make_simulation(s);
   moving.step();
   resting.step();
@@ -117,7 +117,7 @@ TEST(MovingBoundary, PreparingTheSameBoundaryAgainChangesNothing) {
   Scene s = test::box_scene({0.6, 0.3, 0.5}, {0.0, 0.0, 0.0}, {0.25, 0.3, 0.35}, 0.0125, "rdfpbf");
   const InitialState st = sample_scene(s);
   Simulation again = test::make_simulation(s);
-  again.set_boundary_motion(std::make_unique<StandStill>(), BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}});
+  again.set_boundary_motion(std::make_unique<StandStill>(), BoundaryInput{test::to_vec3s(st.boundary_positions), {}, {}, {}});
   Simulation once = test::make_simulation(s);
   for (int k = 0; k < 10; ++k) {
     again.step();
@@ -144,7 +144,7 @@ TEST(MovingBoundary, EachBodyGetsItsOwnShare) {
   const InitialState st = sample_scene(s);
   EngineConfig c = make_engine_config(s);
   c.collect_body_forces = true;
-  BoundaryInput split{test::to_vec3s(st.boundary_positions), {}, {}};
+  BoundaryInput split{test::to_vec3s(st.boundary_positions), {}, {}, {}};
   split.body.resize(split.x.size());
   for (std::size_t k = 0; k < split.x.size(); ++k) split.body[k] = split.x[k].z < 0.01f ? 1u : 0u;  // the floor
   const BoundarySet two = prepare_boundary(c, split);

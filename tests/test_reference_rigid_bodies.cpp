@@ -3,6 +3,7 @@
 // dynamic body's step (semi-implicit Euler, rotation, contacts with the container). The scenes
 // are small (the reference is slow) and read from JSON with the shipped unit box mesh, which
 // spans [-0.5, 0.5]^2 x [0, 1] before its placement.
+#include "scene/body_sampling.h"
 #include "reference/reference_rigid_bodies.h"
 #include "reference/reference_solver.h"
 #include "scene/sampling.h"
@@ -265,13 +266,14 @@ void expect_mesh_inside(const ReferenceSolver& ref, const Scene& scene, const df
   }
 }
 
-// Every particle of the body keeps r from every wall: the layer lies r inside the (convex) mesh,
-// so a mesh inside the container keeps it there, to rounding.
+// Every particle of the body keeps the inset d from every wall: the layer lies d inside the
+// (convex) mesh, so a mesh inside the container keeps it there, to rounding.
 void expect_layer_inside(const ReferenceSolver& ref, const Scene& scene, const dfpbf::BodySample& sample, int n) {
+  const double d = dfpbf::body_layer_inset(kR);
   for (std::size_t i = sample.first; i < sample.first + sample.count; ++i) {
     for (int a = 0; a < 3; ++a) {
-      ASSERT_GE(ref.boundary_positions()[i][a], scene.container.min[a] + kR - 1e-9) << "step " << n << " axis " << a;
-      ASSERT_LE(ref.boundary_positions()[i][a], scene.container.max[a] - kR + 1e-9) << "step " << n << " axis " << a;
+      ASSERT_GE(ref.boundary_positions()[i][a], scene.container.min[a] + d - 1e-9) << "step " << n << " axis " << a;
+      ASSERT_LE(ref.boundary_positions()[i][a], scene.container.max[a] - d + 1e-9) << "step " << n << " axis " << a;
     }
   }
 }
@@ -451,9 +453,9 @@ TEST(ReferenceRigidBodies, BoxDroppedOnAStaticBoxStaysOnIt) {
     for (std::size_t i = top.first; i < top.first + top.count; ++i)
       for (std::size_t j = base.first; j < base.first + base.count; ++j)
         closest = std::min(closest, glm::length(xb[i] - xb[j]));
-    ASSERT_GE(closest, 2.0 * kR - 1e-9) << n;
+    ASSERT_GE(closest, 2.0 * dfpbf::body_layer_inset(kR) - 1e-9) << n;
   }
-  EXPECT_LT(closest, 2.0 * kR + 1e-3);  // it did land
+  EXPECT_LT(closest, 2.0 * dfpbf::body_layer_inset(kR) + 1e-3);  // it did land
   // Resting on the static box's top face (z = 0.3): its base 0.3 m up, within r.
   const Extent e = extent_of(ref, top, 1, 2);
   EXPECT_NEAR(e.mesh_min, 0.3, kR);
@@ -464,7 +466,7 @@ TEST(ReferenceRigidBodies, BoxDroppedOnAStaticBoxStaysOnIt) {
 // The fluid's force by body
 
 // A static box fully submerged in a resting column: the container's and the box's forces add up
-// to the total, and the box feels its buoyancy rho0 |g| V (averaged over steps 21-80, within
+// to the total, and the box feels its buoyancy rho0 |g| V (averaged over steps 101-160, within
 // 25 %: the column still breathes, and the box's Poisson-disk layer is coarse at 3 spacings a side).
 TEST(ReferenceRigidBodies, SubmergedStaticBoxFeelsItsBuoyancy) {
   const json bodies = json::array({box_body(glm::dvec3(0.2, 0.2, 0.13), 0.15, false)});
@@ -475,7 +477,7 @@ TEST(ReferenceRigidBodies, SubmergedStaticBoxFeelsItsBuoyancy) {
   const dfpbf::BodySample& sample = st.bodies.at(0);
   ReferenceSolver ref(scene, st);
   double fz = 0.0;
-  const int settle = 20, window = 60;
+  const int settle = 100, window = 60;
   for (int n = 1; n <= settle + window; ++n) {
     ref.step();
     const glm::dvec3 total = ref.boundary_force();

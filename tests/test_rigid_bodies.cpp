@@ -7,6 +7,7 @@
 
 #include "engine/boundary_set.h"
 #include "engine/rigid_bodies.h"
+#include "scene/body_sampling.h"
 #include "scene/mesh_properties.h"
 #include "scene/scene_printer.h"
 
@@ -122,9 +123,10 @@ TEST(RigidBodies, RefusesAnOpenMeshNamingTheFileAndTheEdge) {
                            {"bodies[0].mesh", "open_box.obj", "not closed: edge"}, test::scene_origin_in_scenes());
 }
 
-TEST(RigidBodies, RefusesAMeshThinnerThanTwoRadii) {
-  // The lifebuoy at a fifth of its size: a tube 0.014 m in radius, thinner than 2r = 0.05 m.
-  nlohmann::json body = box_body(0.5, 0.5, 0.5, 0.2, true);
+TEST(RigidBodies, RefusesAMeshThinnerThanTwiceItsInset) {
+  // The lifebuoy at an eighth of its size: a tube 0.00875 m in radius, thinner than twice the
+  // layer's inset (2 x 0.65 r = 0.0325 m at r = 0.025).
+  nlohmann::json body = box_body(0.5, 0.5, 0.5, 0.125, true);
   body["mesh"] = "meshes/lifebuoy.obj";
   const Scene s = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.025, body));
   test::expect_scene_error([&] { sample_scene(s); }, {"bodies[0].mesh", "too thin for particle_radius"},
@@ -144,12 +146,13 @@ TEST(RigidBodies, SamplingPutsTheLayerInsideTheMeshAndTakesTheFluidItDisplaces) 
   const BodySample& b = st.bodies[0];
   ASSERT_GT(b.count, 100u);
   ASSERT_EQ(st.boundary_bodies.size(), st.boundary_positions.size());
-  // Every sample on the cube [0.4, 0.6]^2 x [0.2, 0.4] moved in by r: on a face of the inner cube.
-  const double r = s.particle_radius;
+  // Every sample on the cube [0.4, 0.6]^2 x [0.2, 0.4] moved in by the inset d: on a face of the
+  // inner cube.
+  const double r = s.particle_radius, d = body_layer_inset(r);
   for (std::size_t k = b.first; k < b.first + b.count; ++k) {
     EXPECT_EQ(st.boundary_bodies[k], 1u);
     const glm::dvec3 p = st.boundary_positions[k];
-    const glm::dvec3 lo(0.4 + r, 0.4 + r, 0.2 + r), hi(0.6 - r, 0.6 - r, 0.4 - r);
+    const glm::dvec3 lo(0.4 + d, 0.4 + d, 0.2 + d), hi(0.6 - d, 0.6 - d, 0.4 - d);
     double face = 1e9;
     for (int a = 0; a < 3; ++a) {
       EXPECT_GE(p[a], lo[a] - 1e-9);
@@ -176,10 +179,10 @@ TEST(RigidBodies, ABodysVolumesCountItsOwnParticlesOnly) {
   const Scene s = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.025, box_body(0.5, 0.5, 0.0, 0.2, false)));
   const InitialState st = sample_scene(s);
   const EngineConfig c = make_engine_config(s);
-  const BoundarySet both = prepare_boundary(c, BoundaryInput{to_vec3s(st.boundary_positions), {}, st.boundary_bodies});
+  const BoundarySet both = prepare_boundary(c, BoundaryInput{to_vec3s(st.boundary_positions), {}, st.boundary_bodies, {}});
   const std::vector<glm::dvec3> alone_x(st.boundary_positions.begin() + static_cast<long>(st.bodies[0].first),
                                         st.boundary_positions.end());
-  const BoundarySet alone = prepare_boundary(c, BoundaryInput{to_vec3s(alone_x), {}, {}});
+  const BoundarySet alone = prepare_boundary(c, BoundaryInput{to_vec3s(alone_x), {}, {}, {}});
   std::vector<float> a, b;
   for (std::size_t k = 0; k < both.x.size(); ++k)
     if (both.body[k] == 1) a.push_back(both.volume[k]);
@@ -194,7 +197,7 @@ TEST(RigidBodies, PosedBoundaryIsTheSetPreparedAtThePose) {
   const Scene s = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.025, box_body(0.5, 0.5, 0.5, 0.2, true)));
   const InitialState st = sample_scene(s);
   const EngineConfig c = make_engine_config(s);
-  const BoundarySet rest = prepare_boundary(c, BoundaryInput{to_vec3s(st.boundary_positions), {}, st.boundary_bodies});
+  const BoundarySet rest = prepare_boundary(c, BoundaryInput{to_vec3s(st.boundary_positions), {}, st.boundary_bodies, {}});
   std::vector<BodyPose> poses(2);
   const glm::dquat q = glm::angleAxis(0.3, glm::normalize(glm::dvec3(1, 2, 3)));
   const glm::dmat3 r = glm::mat3_cast(q);
@@ -256,7 +259,8 @@ TEST(RigidBodies, FreeFallIsSemiImplicitEulerAndTheFloorStopsIt) {
     bodies.advance(dt, {});
     for (const glm::dvec3& p : bodies.particles(0)) lowest = std::min(lowest, p.z);
   }
-  EXPECT_GE(lowest, s.particle_radius - 1e-9) << "the layer stays r above the floor, the mesh on it";
+  const double inset = body_layer_inset(s.particle_radius);
+  EXPECT_GE(lowest, inset - 1e-9) << "the layer stays its inset above the floor, the mesh on it";
   // At rest: its speed below 2 % of what one step's gravity adds (0.049 m/s).
   EXPECT_LT(glm::length(bodies.state(0).velocity), 1e-3)
       << bodies.state(0).velocity.x << " " << bodies.state(0).velocity.y << " " << bodies.state(0).velocity.z << " w "
@@ -264,7 +268,7 @@ TEST(RigidBodies, FreeFallIsSemiImplicitEulerAndTheFloorStopsIt) {
       << bodies.state(0).angular_velocity.z;
   double bottom = 1e9;
   for (const glm::dvec3& p : bodies.particles(0)) bottom = std::min(bottom, p.z);
-  EXPECT_NEAR(bottom, s.particle_radius, 1e-6);
+  EXPECT_NEAR(bottom, inset, 1e-6);
 }
 
 TEST(RigidBodies, ABodyThrownAtAWallDoesNotPassIt) {

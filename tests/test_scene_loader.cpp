@@ -452,9 +452,9 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
       {"tall_dam_break_19k", 19305}, {"tall_dam_break_35k", 34749}, {"tall_dam_break_58k", 57915},
       {"tall_dam_break_73k", 73359}, {"tall_wind_block_x18_z05", 59616},
       // With rigid bodies: the fluid their meshes displace is removed (body_sampling.h).
-      {"floating_cube", 4688}, {"lighthouse_no_wind", 44625}, {"lighthouse_wind_t5_pw1", 44625},
+      {"floating_cube", 4667}, {"lighthouse_no_wind", 44625}, {"lighthouse_wind_t5_pw1", 44625},
       {"lighthouse_wind_t6_pw075", 44625}, {"lifebuoy_no_wind", 45696}, {"lifebuoy_wind_x15_z8", 45696},
-      {"lifebuoy_wind_x18_z05", 45696}, {"boat_in_wind", 27675}};
+      {"lifebuoy_wind_x18_z05", 45696}, {"boat_in_wind", 27657}};
   const std::map<std::string, std::size_t> boundary = {
       {"dam_break_19k", 172802}, {"dam_break_35k", 172802}, {"dam_break_58k", 172802},
       {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24802},
@@ -463,14 +463,14 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
       {"tall_dam_break_19k", 172802}, {"tall_dam_break_35k", 172802}, {"tall_dam_break_58k", 172802},
       {"tall_dam_break_73k", 172802}, {"tall_wind_block_x18_z05", 172496},
       // The container's, then the bodies' Poisson-disk samples.
-      {"floating_cube", 12659}, {"lighthouse_no_wind", 113817}, {"lighthouse_wind_t5_pw1", 113817},
-      {"lighthouse_wind_t6_pw075", 113817}, {"lifebuoy_no_wind", 66449}, {"lifebuoy_wind_x15_z8", 66449},
-      {"lifebuoy_wind_x18_z05", 66449}, {"boat_in_wind", 45788}};
+      {"floating_cube", 12710}, {"lighthouse_no_wind", 113975}, {"lighthouse_wind_t5_pw1", 113975},
+      {"lighthouse_wind_t6_pw075", 113975}, {"lifebuoy_no_wind", 66573}, {"lifebuoy_wind_x15_z8", 66573},
+      {"lifebuoy_wind_x18_z05", 66573}, {"boat_in_wind", 45906}};
   // Of the boundary particles, each body's own.
   const std::map<std::string, std::size_t> body = {
-      {"floating_cube", 369}, {"lighthouse_no_wind", 1879}, {"lighthouse_wind_t5_pw1", 1879},
-      {"lighthouse_wind_t6_pw075", 1879}, {"lifebuoy_no_wind", 859}, {"lifebuoy_wind_x15_z8", 859},
-      {"lifebuoy_wind_x18_z05", 859}, {"boat_in_wind", 986}};
+      {"floating_cube", 420}, {"lighthouse_no_wind", 2037}, {"lighthouse_wind_t5_pw1", 2037},
+      {"lighthouse_wind_t6_pw075", 2037}, {"lifebuoy_no_wind", 983}, {"lifebuoy_wind_x15_z8", 983},
+      {"lifebuoy_wind_x18_z05", 983}, {"boat_in_wind", 1104}};
   std::size_t seen = 0;
   for (const auto& entry : std::filesystem::directory_iterator(DFPBF_SOURCE_DIR "/scenes")) {
     if (entry.path().extension() != ".json") continue;

@@ -326,6 +326,19 @@ if has bodies; then
     t1=$(date +%s.%N)
     note "run $s 5 s: rc $rc, $(python3 -c "print('%.0f steps a second' % (1000 / ($t1 - $t0)))") $(grep -E '^done:' "$OUT/bodies/run-$s.log" | cut -c1-120)"
   done
+  # The explicit coupling's step-to-step swing of a body's vertical force (docs/physics.md, the
+  # added mass): the share of steps where it turns, and its spread about its mean, last 2 s.
+  for s in lifebuoy_wind_x15_z8 boat_in_wind; do
+    note "force swing $s: $(python3 - "$OUT/bodies/run-$s/bodies.csv" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[-400:]
+fz = [float(r["fz"]) for r in rows]
+d = [b - a for a, b in zip(fz, fz[1:])]
+turns = sum(1 for a, b in zip(d, d[1:]) if a * b < 0) / max(1, len(d) - 1)
+print("fz mean %.1f N, sd %.1f N, turns at %.0f %% of steps (last %d steps)" % (statistics.mean(fz), statistics.pstdev(fz), 100 * turns, len(fz)))
+PY
+)"
+  done
   $BIN run scenes/lifebuoy_wind_x18_z05.json --backend cuda --duration 2 --quiet --out "$OUT/bodies/frames-lifebuoy" \
     >"$OUT/bodies/frames-lifebuoy.log" 2>&1
   note "lifebuoy 2 s with frames: rc $? $(grep -E 'frames in|particles to GL' "$OUT/bodies/frames-lifebuoy.log" | tr '\n' ' ' | cut -c1-200)"

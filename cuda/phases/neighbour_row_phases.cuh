@@ -8,6 +8,7 @@
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/artificial_viscosity.cuh"
+#include "cuda/physics/body_clamp.cuh"
 #include "cuda/physics/boundary_reaction.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
@@ -120,13 +121,39 @@ struct BoundaryReactionPhase {
   float mass, inv_dt;
   Vec3* impulse;
   Vec3* moment;
+  const Vec3* push = nullptr;         // the body clamp's pushes (BodyClampPhase); null: none
+  const uint32_t* push_body = nullptr;
   template <class Lanes>
   DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
     const float weight = mass * (lambda_sum[i] * inv_dt + velocity_lambda_sum[i]);
-    const ReactionImpulse r = boundary_reaction(i, nb, boundary_body, body, weight, lanes);
-    if (writes) {
-      impulse[i] = r.impulse;
-      moment[i] = r.moment;
+    ReactionImpulse r = boundary_reaction(i, nb, boundary_body, body, weight, lanes);
+    if (!writes) return;
+    if (push && push_body[i] == body) {
+      const Vec3 j = (-mass * inv_dt) * push[i];  // what the clamp gave particle i
+      r.impulse += j;
+      r.moment += cross(nb.x[i], j);
+    }
+    impulse[i] = r.impulse;
+    moment[i] = r.moment;
+  }
+};
+
+// Step 4.7 (body_clamp.cuh): x*_i moved out of the rigid bodies. Where `push` is set (forces
+// collected) the push and its body are kept for BoundaryReactionPhase, one a sub-step.
+struct BodyClampPhase {
+  Neighbourhood nb;  // nb.x is xp
+  Vec3* xp;
+  const Vec3* to_surface;
+  const uint32_t* boundary_body;
+  float margin;
+  Vec3* push;
+  uint32_t* push_body;
+  DFPBF_HD void operator()(uint32_t i) const {
+    const BodyPush p = body_clamp_push(i, nb, to_surface, boundary_body, margin);
+    if (p.body != kNoBody) xp[i] += p.dx;
+    if (push) {
+      push[i] = p.dx;
+      push_body[i] = p.body;
     }
   }
 };

@@ -22,6 +22,11 @@ DFPBF_HD inline Vec3 posed_position(const BodyPose& p, Vec3 x0) {
   return Vec3{dot(p.row[0], x0), dot(p.row[1], x0), dot(p.row[2], x0)} + p.translation;
 }
 
+// A vector fixed in the body (a boundary particle's to_surface) turned with it.
+DFPBF_HD inline Vec3 posed_direction(const BodyPose& p, Vec3 n0) {
+  return Vec3{dot(p.row[0], n0), dot(p.row[1], n0), dot(p.row[2], n0)};
+}
+
 DFPBF_HD inline Vec3 posed_velocity(const BodyPose& p, Vec3 x) {
   return p.velocity + cross(p.angular_velocity, x - p.centre);
 }

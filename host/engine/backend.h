@@ -37,6 +37,9 @@ struct EngineConfig {
   // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
   // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
   bool collect_body_forces = false;
+  // The body clamp (body_clamp.cuh, docs/physics.md step 4.7): fluid centres kept this far out
+  // of the rigid bodies' mesh faces, m; 0 switches it off (no bodies, or boundary.clamp off).
+  float body_clamp_margin = 0.0f;
 };
 
 // The fluid's state to start from, in the engine's floats (index = particle id).
@@ -52,6 +55,7 @@ struct BoundarySet {
   std::vector<Vec3> v;
   std::vector<float> volume;
   std::vector<uint32_t> body;        // the body each particle belongs to; 0 is the container
+  std::vector<Vec3> to_surface;      // empty, or one a particle: InitialState::boundary_to_surface
   std::vector<uint32_t> cell_start;  // cell_count() + 1 entries
   uint32_t body_count = 1;
   bool moving = false;               // some v != 0: the velocity solver reads v
@@ -140,6 +144,9 @@ class Backend {
   virtual void start_density_solve(float omega) = 0;
   // Step 4, one iteration (4.1-4.6).
   virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;
+  // Step 4.7, after the density solve: x* moved out of the rigid bodies (body_clamp.cuh); does
+  // nothing where config.body_clamp_margin is 0 or the boundary set has no to_surface.
+  virtual void clamp_to_bodies() = 0;
   // Step 5.
   virtual void update_velocities(float dt) = 0;
   // Step 6.

@@ -26,7 +26,8 @@ FluidState fluid_state(const InitialState& initial) {
 }
 
 BoundarySet container_boundary(const EngineConfig& config, const InitialState& initial) {
-  return prepare_boundary(config, BoundaryInput{to_vec3s(initial.boundary_positions), {}, initial.boundary_bodies});
+  return prepare_boundary(config, BoundaryInput{to_vec3s(initial.boundary_positions), {}, initial.boundary_bodies,
+                                                to_vec3s(initial.boundary_to_surface)});
 }
 
 std::unique_ptr<Backend> make_cpu(const Scene& scene, const InitialState& initial) {

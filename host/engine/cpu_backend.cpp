@@ -41,7 +41,7 @@ CpuBackend::CpuBackend(const EngineConfig& config, const FluidState& fluid, cons
 
 CpuBackend::CpuBackend(const EngineConfig& config, const std::vector<Vec3>& fluid_x, const std::vector<Vec3>& fluid_v,
                        const std::vector<Vec3>& boundary_x)
-    : CpuBackend(config, FluidState{fluid_x, fluid_v}, prepare_boundary(config, BoundaryInput{boundary_x, {}, {}})) {}
+    : CpuBackend(config, FluidState{fluid_x, fluid_v}, prepare_boundary(config, BoundaryInput{boundary_x, {}, {}, {}})) {}
 
 std::string CpuBackend::name() const {
   return "cpu (OpenMP, " + std::to_string(omp_get_max_threads()) + " threads)";
@@ -137,6 +137,19 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
 }
 
+void CpuBackend::clamp_to_bodies() {
+  if (config_.body_clamp_margin <= 0.0f || boundary_.to_surface.empty()) return;
+  const uint32_t n = fluid_count();
+  const bool keep = config_.collect_body_forces;
+  if (keep) {
+    push_.resize(n);
+    push_body_.resize(n);
+  }
+  parallel_for(n, BodyClampPhase{neighbourhood(), xp_.data(), boundary_.to_surface.data(), boundary_.body.data(),
+                                 config_.body_clamp_margin, keep ? push_.data() : nullptr,
+                                 keep ? push_body_.data() : nullptr});
+}
+
 void CpuBackend::update_velocities(float dt) {
   parallel_for(fluid_count(), VelocityUpdatePhase{x_.data(), xp_.data(), v_.data(), 1.0f / dt});
 }
@@ -171,9 +184,11 @@ void CpuBackend::accumulate_body_impulses(float dt) {
   const uint32_t n = fluid_count();
   std::vector<Vec3> impulse(n), moment(n);
   for (uint32_t body = 0; body < boundary_.body_count; ++body) {
+    const bool pushed = push_.size() == n;  // the body clamp ran in this sub-step
     parallel_for_lanes(n, BoundaryReactionPhase{neighbourhood(), boundary_.body.data(), body, lambda_sum_.data(),
                                                 velocity_lambda_sum_.data(), config_.particle_mass, 1.0f / dt,
-                                                impulse.data(), moment.data()});
+                                                impulse.data(), moment.data(), pushed ? push_.data() : nullptr,
+                                                pushed ? push_body_.data() : nullptr});
     for (int axis = 0; axis < 3; ++axis) {
       const auto component = [axis](const Vec3& v) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; };
       const SumMax j = ordered_sum_max(n, [&](std::size_t i) { return SumMax{component(impulse[i]), 0.0}; });
@@ -184,6 +199,7 @@ void CpuBackend::accumulate_body_impulses(float dt) {
   }
   std::fill(lambda_sum_.begin(), lambda_sum_.end(), 0.0f);
   std::fill(velocity_lambda_sum_.begin(), velocity_lambda_sum_.end(), 0.0f);
+  push_.clear();
 }
 
 std::vector<BodyImpulse> CpuBackend::take_body_impulses() {

@@ -27,6 +27,7 @@ class CpuBackend final : public Backend {
   void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
   DensityIterationResult density_iteration(const DensityParams& p) override;
+  void clamp_to_bodies() override;
   void update_velocities(float dt) override;
   void apply_viscosity(float dt, float nu) override;
   void apply_wind(const WindStep& wind) override;
@@ -95,6 +96,10 @@ class CpuBackend final : public Backend {
   // Forces on bodies (config.collect_body_forces): the multipliers as applied, summed over the
   // sub-step, and the impulses since the last take.
   std::vector<float> lambda_sum_, velocity_lambda_sum_;
+  // The body clamp's pushes of this sub-step and their bodies (forces collected only); emptied
+  // when accumulate_body_impulses() has taken them.
+  std::vector<Vec3> push_;
+  std::vector<uint32_t> push_body_;
   std::vector<BodyImpulse> impulses_;
   std::vector<float> scratch_float_;
   std::vector<Vec3> scratch_vec_, scratch_vec2_;

@@ -1,6 +1,7 @@
 #include "engine/rigid_bodies.h"
 
 #include "engine/point_conversion.h"
+#include "scene/body_sampling.h"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -35,7 +36,8 @@ glm::dvec3 roll_pitch_yaw_degrees(const glm::dquat& q) {
 
 RigidBodies::RigidBodies(const Scene& scene, const InitialState& initial)
     : samples_(initial.bodies), gravity_(scene.gravity),
-      obstacles_(scene.container.min, scene.container.max, scene.particle_radius, static_particles(initial)) {
+      obstacles_(scene.container.min, scene.container.max, body_layer_inset(scene.particle_radius),
+                 static_particles(initial)) {
   for (const BodySample& b : samples_) {
     RigidBodyState s;
     s.centre = b.centre;
@@ -86,9 +88,21 @@ std::vector<BodyPose> RigidBodies::advance(double dt, const std::vector<BodyForc
     const glm::dvec3 tau_c = tau - glm::cross(s.centre, f);                                 // step 1
     const glm::dmat3 r = glm::mat3_cast(s.orientation);
     const glm::dmat3 inertia = r * samples_[k].inertia * glm::transpose(r);
-    s.velocity += dt * (f / samples_[k].mass + gravity_);                                  // step 2
-    s.angular_velocity += dt * (glm::inverse(inertia) *
-                                (tau_c - glm::cross(s.angular_velocity, inertia * s.angular_velocity)));
+    // Step 2 with the added-mass term: the fluid answers the last step's acceleration, so a
+    // share M~ of it is carried as (M + M~) a = F + M g + M~ a_last, M~ the mass of the water
+    // whose weight the fluid's mean force over the last two steps carries.
+    const double mass = samples_[k].mass;
+    const double g2 = glm::dot(gravity_, gravity_);
+    const double added = g2 > 0.0 ? std::max(0.0, -glm::dot(0.5 * (f + s.last_force), gravity_)) / g2 : 0.0;
+    const double share = added / mass;  // the inertia's added share, I~ = share I_w
+    s.acceleration = (f + mass * gravity_ + added * s.acceleration) / (mass + added);
+    s.angular_acceleration =
+        (glm::inverse(inertia) * (tau_c - glm::cross(s.angular_velocity, inertia * s.angular_velocity)) +
+         share * s.angular_acceleration) /
+        (1.0 + share);
+    s.last_force = f;
+    s.velocity += dt * s.acceleration;
+    s.angular_velocity += dt * s.angular_acceleration;
     s.centre += dt * s.velocity;                                                            // step 3
     const glm::dquat spin(0.0, s.angular_velocity.x, s.angular_velocity.y, s.angular_velocity.z);
     s.orientation = glm::normalize(s.orientation + (0.5 * dt) * (spin * s.orientation));

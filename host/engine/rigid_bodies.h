@@ -22,6 +22,9 @@ struct RigidBodyState {
   glm::dvec3 centre{0.0};                      // of mass, m
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // relative to the placed mesh
   glm::dvec3 velocity{0.0}, angular_velocity{0.0};
+  // What the added-mass term of step 2 remembers of the step before (docs/physics.md): the
+  // fluid's force and the accelerations the integration gave.
+  glm::dvec3 last_force{0.0}, acceleration{0.0}, angular_acceleration{0.0};
 };
 
 // Roll, pitch and yaw in degrees of R = R_z(yaw) R_y(pitch) R_x(roll) (docs/physics.md).

@@ -8,10 +8,10 @@
 
 namespace dfpbf {
 
-ContactObstacles::ContactObstacles(const glm::dvec3& container_min, const glm::dvec3& container_max, double radius,
+ContactObstacles::ContactObstacles(const glm::dvec3& container_min, const glm::dvec3& container_max, double inset,
                                    std::vector<glm::dvec3> static_particles)
-    : min_(container_min), max_(container_max), radius_(radius), static_(std::move(static_particles)),
-      near_(static_, 0, 2.0 * radius) {}
+    : min_(container_min), max_(container_max), inset_(inset), static_(std::move(static_particles)),
+      near_(static_, 0, 2.0 * inset) {}
 
 std::vector<Contact> ContactObstacles::find(const std::vector<glm::dvec3>& vertices,
                                             const std::vector<glm::dvec3>& particles) const {
@@ -28,9 +28,9 @@ std::vector<Contact> ContactObstacles::find(const std::vector<glm::dvec3>& verti
     }
   }
   if (static_.empty()) return out;
-  const double reach = 2.0 * radius_;
+  const double reach = 2.0 * inset_;
   for (const glm::dvec3& p : particles) {
-    // The nearest static particle within 2r (the first of equal distances in their order).
+    // The nearest static particle within reach (the first of equal distances in their order).
     double best = std::numeric_limits<double>::infinity();
     std::size_t nearest = 0;
     near_.any_near(p, [&](std::size_t s) {

@@ -21,9 +21,10 @@ struct Contact {
 // What the bodies can touch: the container's walls and the static bodies' particles.
 class ContactObstacles {
  public:
-  // radius: the particle radius r; a body's particles stay 2r from a static body's particles,
-  // its mesh's vertices inside the container.
-  ContactObstacles(const glm::dvec3& container_min, const glm::dvec3& container_max, double radius,
+  // inset: how far a layer lies inside its mesh (body_layer_inset); a body's particles stay
+  // twice that from a static body's particles (the meshes touch there), its mesh's vertices
+  // inside the container.
+  ContactObstacles(const glm::dvec3& container_min, const glm::dvec3& container_max, double inset,
                    std::vector<glm::dvec3> static_particles);
   // The contacts in the documented order: the mesh's vertices with the container (vertex by
   // vertex, axes x, y, z, min side then max), then the particles with their nearest static
@@ -32,9 +33,9 @@ class ContactObstacles {
 
  private:
   glm::dvec3 min_, max_;
-  double radius_;
+  double inset_;
   std::vector<glm::dvec3> static_;
-  PointHash near_;  // cells of 2r
+  PointHash near_;  // cells of twice the inset
 };
 
 // The state the contact response changes.

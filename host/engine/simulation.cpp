@@ -34,6 +34,8 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.warm_start = static_cast<float>(scene.solver.warm_start);
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   c.collect_body_forces = scene.has_dynamic_bodies();
+  // 0.05 r: body_clamp.cuh says why.
+  c.body_clamp_margin = scene.clamp_to_container && !scene.bodies.empty() ? 0.05f * c.particle_radius : 0.0f;
   return c;
 }
 

@@ -146,6 +146,43 @@ void ReferenceSolver::apply_position_correction(const std::vector<double>& lambd
   }
 }
 
+// 4.7, the body clamp (docs/physics.md): the body particle nearest to x*_i among its boundary
+// neighbours (the first of equal distances in the set's order) stands for the body's surface
+// there, the plane through x_b + f_b normal to f_b (f_b its to_surface); where x*_i lies inside
+// that plane, it moves out along f_b to 0.05 r beyond it, and the body takes the reaction
+// -m dx / dt at x*_i.
+void ReferenceSolver::clamp_to_bodies() {
+  if (!scene_.clamp_to_container || scene_.bodies.empty() || to_surface_.empty()) return;
+  const double margin = 0.05 * scene_.particle_radius;
+  const double m = scene_.rest_density * volume_;
+  for (std::size_t i = 0; i < xp_.size(); ++i) {
+    int nearest = -1;
+    double best = 0.0;
+    for (int b : nb_[i]) {
+      if (body_of_[b] == 0) continue;
+      const double d2 = glm::dot(xp_[i] - xb_[b], xp_[i] - xb_[b]);
+      if (nearest < 0 || d2 < best) {
+        nearest = b;
+        best = d2;
+      }
+    }
+    if (nearest < 0) continue;
+    const glm::dvec3 f = to_surface_[nearest];
+    const double offset = glm::length(f);
+    if (!(offset > 0.0)) continue;
+    const glm::dvec3 n = f / offset;
+    const double s = glm::dot(xp_[i] - xb_[nearest], n) - offset;  // out of the face
+    if (s >= 0.0) continue;
+    const glm::dvec3 dx = (margin - s) * n;
+    xp_[i] += dx;
+    const glm::dvec3 j = -m * dx / dt_;
+    impulse_ += j;
+    angular_impulse_ += glm::cross(xp_[i], j);
+    body_impulse_[body_of_[nearest]] += j;
+    body_angular_impulse_[body_of_[nearest]] += glm::cross(xp_[i], j);
+  }
+}
+
 ReferenceSolver::BoundaryPush ReferenceSolver::boundary_push(std::size_t i, double lambda,
                                                              glm::dvec3& sum) const {
   BoundaryPush p;

@@ -1,6 +1,7 @@
 // The reference's rigid bodies (reference_rigid_bodies.h): docs/physics.md, "Rigid bodies",
 // "A dynamic body's step" 1-5 and "Contacts", in the documented order, with plain loops.
 #include "reference/reference_rigid_bodies.h"
+#include "scene/body_sampling.h"
 
 #include <glm/glm.hpp>
 
@@ -36,7 +37,7 @@ glm::dquat quaternion_product(const glm::dquat& a, const glm::dquat& b) {
 }
 
 ReferenceRigidBodies::ReferenceRigidBodies(const Scene& scene, const InitialState& initial)
-    : radius_(scene.particle_radius), container_(scene.container), gravity_(scene.gravity) {
+    : inset_(body_layer_inset(scene.particle_radius)), container_(scene.container), gravity_(scene.gravity) {
   if (initial.bodies.size() != scene.bodies.size()) {
     throw std::runtime_error("reference solver: the initial state has " + std::to_string(initial.bodies.size()) +
                              " bodies, the scene " + std::to_string(scene.bodies.size()));
@@ -67,7 +68,7 @@ ReferenceRigidBodies::ReferenceRigidBodies(const Scene& scene, const InitialStat
       st.velocity = s.velocity;
       st.angular_velocity = s.angular_velocity;
     } else {
-      static_layers_.push_back(std::make_shared<const StaticLayer>(x0, 2.0 * radius_));
+      static_layers_.push_back(std::make_shared<const StaticLayer>(x0, 2.0 * inset_));
     }
     bodies_.push_back(std::move(b));
     states_.push_back(st);
@@ -108,13 +109,22 @@ void ReferenceRigidBodies::integrate(std::size_t k, double dt, const glm::dvec3&
   ReferenceBodyState& s = states_[k];
   // 1. tau_c = tau - c x F, the torque about the centre of mass.
   const glm::dvec3 tau_c = torque - glm::cross(s.centre, force);
-  // 2. v += dt (F / M + g); omega += dt I_w^-1 (tau_c - omega x (I_w omega)), I_w of the current q.
+  // 2. With M~ = max(0, -((F + F_last) / 2) . g) / |g|^2 (0 without gravity) and s = M~ / M:
+  // a = (F + M g + M~ a_last) / (M + M~), alpha = (I_w^-1 (tau_c - omega x (I_w omega)) +
+  // s alpha_last) / (1 + s), I_w of the current q; v += dt a, omega += dt alpha.
   const glm::dmat3 r = rotation_matrix(s.orientation);
   const glm::dmat3 inertia_w = r * b.inertia0 * glm::transpose(r);
   const glm::dmat3 inverse_w = inverse_world_inertia(b, s.orientation);
   const glm::dvec3 gyro = glm::cross(s.angular_velocity, inertia_w * s.angular_velocity);
-  s.velocity += dt * (force / b.mass + gravity_);
-  s.angular_velocity += dt * (inverse_w * (tau_c - gyro));
+  const double g2 = glm::dot(gravity_, gravity_);
+  const glm::dvec3 mean_force = 0.5 * (force + s.last_force);
+  const double added = g2 > 0.0 ? std::max(0.0, -glm::dot(mean_force, gravity_)) / g2 : 0.0;
+  const double share = added / b.mass;
+  s.acceleration = (force + b.mass * gravity_ + added * s.acceleration) / (b.mass + added);
+  s.angular_acceleration = (inverse_w * (tau_c - gyro) + share * s.angular_acceleration) / (1.0 + share);
+  s.last_force = force;
+  s.velocity += dt * s.acceleration;
+  s.angular_velocity += dt * s.angular_acceleration;
   // 3. c += dt v; q = normalise(q + (dt/2) (0, omega) (x) q), with the new v and omega.
   s.centre += dt * s.velocity;
   const glm::dvec3& w = s.angular_velocity;
@@ -160,14 +170,14 @@ void ReferenceRigidBodies::container_contacts(const glm::dvec3& p, std::vector<B
   }
 }
 
-// Static body: q its particle nearest p (the first of equal distances), d = 2r - |p - q|,
-// n = (p - q)/|p - q|. Both layers lie r inside their surfaces, so d > 0 is an overlap of the
-// surfaces. A particle exactly on q has no normal and gives no contact.
+// Static body: q its particle nearest p (the first of equal distances), d = 2 d_in - |p - q|,
+// n = (p - q)/|p - q|. Both layers lie d_in (the inset) inside their surfaces, so d > 0 is an
+// overlap of the surfaces. A particle exactly on q has no normal and gives no contact.
 void ReferenceRigidBodies::static_contact(const StaticLayer& layer, const glm::dvec3& p,
                                           std::vector<BodyContact>& out) const {
   int nearest = -1;
   double best = 0.0;
-  for (int i : layer.bins.within(p)) {  // |p - q| < 2r, ascending
+  for (int i : layer.bins.within(p)) {  // |p - q| < 2 d_in, ascending
     const double dist = glm::length(p - layer.points[i]);
     if (nearest < 0 || dist < best) {
       nearest = i;
@@ -175,7 +185,7 @@ void ReferenceRigidBodies::static_contact(const StaticLayer& layer, const glm::d
     }
   }
   if (nearest < 0 || !(best > 0.0)) return;
-  const double d = 2.0 * radius_ - best;
+  const double d = 2.0 * inset_ - best;
   if (d > 0.0) out.push_back(BodyContact{p, (p - layer.points[nearest]) / best, d});
 }
 
@@ -269,6 +279,15 @@ void ReferenceRigidBodies::place_particles(std::vector<glm::dvec3>& xb, std::vec
       xb.at(b.first + i) = x;
       ub.at(b.first + i) = s.velocity + glm::cross(s.angular_velocity, x - s.centre);
     }
+  }
+}
+
+void ReferenceRigidBodies::turn_with_bodies(const std::vector<glm::dvec3>& n0, std::vector<glm::dvec3>& n) const {
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const Body& b = bodies_[k];
+    if (!b.dynamic) continue;
+    const glm::dmat3 r = rotation_matrix(states_[k].orientation);
+    for (std::size_t i = 0; i < b.offsets.size(); ++i) n.at(b.first + i) = r * n0.at(b.first + i);
   }
 }
 

@@ -25,6 +25,9 @@ struct ReferenceBodyState {
   glm::dvec3 centre{0.0};
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // (w, x, y, z)
   glm::dvec3 velocity{0.0}, angular_velocity{0.0};
+  // The added-mass term's memory (docs/physics.md, step 2): the last step's fluid force and the
+  // accelerations step 2 gave.
+  glm::dvec3 last_force{0.0}, acceleration{0.0}, angular_acceleration{0.0};
 };
 
 // R(q) of a unit quaternion, and the Hamilton product a (x) b, written out here rather than
@@ -55,6 +58,8 @@ class ReferenceRigidBodies {
   // Step 5: x_b = R (x0_b - c0) + c and v_b = v + omega x (x_b - c) for every dynamic body's
   // particles (indices into the solver's boundary arrays); static bodies' entries are untouched.
   void place_particles(std::vector<glm::dvec3>& xb, std::vector<glm::dvec3>& ub) const;
+  // n_b = R n0_b for every dynamic body's particles (vectors fixed in the body, at t = 0 in n0).
+  void turn_with_bodies(const std::vector<glm::dvec3>& n0, std::vector<glm::dvec3>& n) const;
 
   // Body k's contacts at `pose`, in the documented order: the container's vertex by vertex of
   // the placed mesh (axes x, y, z, min side then max), then the static bodies' particle by
@@ -86,7 +91,7 @@ class ReferenceRigidBodies {
   void static_contact(const StaticLayer& layer, const glm::dvec3& p, std::vector<BodyContact>& out) const;
   glm::dmat3 inverse_world_inertia(const Body& b, const glm::dquat& q) const;
 
-  double radius_ = 0.0;
+  double inset_ = 0.0;  // body_layer_inset: a layer lies this far inside its mesh
   Box container_;
   glm::dvec3 gravity_{0.0};
   std::vector<Body> bodies_;

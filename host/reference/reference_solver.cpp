@@ -104,6 +104,7 @@ void ReferenceSolver::move_bodies(double dt) {
   const std::vector<glm::dvec3> torque(body_torque_.begin() + 1, body_torque_.end());
   rigid_.advance(dt, force, torque);
   rigid_.place_particles(xb_, ub_);
+  if (!to_surface0_.empty()) rigid_.turn_with_bodies(to_surface0_, to_surface_);
 }
 
 // Steps 1-9 once, with dt_.
@@ -114,8 +115,9 @@ void ReferenceSolver::substep(long step_number, const PulseCounter::Blow& blow, 
   find_neighbours();
   compute_alpha();
 
-  // 4. Density solver.
+  // 4. Density solver, then the body clamp (4.7).
   solve_density(report);
+  clamp_to_bodies();
 
   // 5. Velocity from the corrected positions; 6. artificial viscosity.
   update_velocities();

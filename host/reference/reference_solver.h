@@ -119,6 +119,9 @@ class ReferenceSolver {
   // eq. (12) for the given multipliers (s_corr where the scene asks for it), and eq. (13) with
   // the container clamp: x*_i += (1 + omega) dx_i.
   void apply_position_correction(const std::vector<double>& lambda, bool use_scorr);
+  // Step 4.7: x*_i moved out of the rigid bodies past the nearest body particle's face, its
+  // reaction added to the step's impulses.
+  void clamp_to_bodies();
   // The boundary's part of fluid particle i's correction for the multiplier lambda (eqs. 12 and
   // 20): push = sum_b V_b lambda grad W_ib, each term also added to `sum` in turn (the order of
   // the equations' sums), and its moment sum_b x_b x (V_b lambda grad W_ib) about the origin.
@@ -151,6 +154,9 @@ class ReferenceSolver {
   glm::dvec3 impulse_{0.0}, angular_impulse_{0.0};  // on the boundary, this step so far
   glm::dvec3 force_{0.0}, torque_{0.0};             // of the last step
   std::vector<std::uint32_t> body_of_;              // body id of each boundary particle
+  // From each body particle to its mesh face (InitialState::boundary_to_surface; zero for the
+  // container's) at t = 0 and now; empty where the state has none.
+  std::vector<glm::dvec3> to_surface0_, to_surface_;
   std::vector<glm::dvec3> body_impulse_, body_angular_impulse_;  // by body, this step so far
   std::vector<glm::dvec3> body_force_, body_torque_;             // by body, of the last step
   ReferenceRigidBodies rigid_;

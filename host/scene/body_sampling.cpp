@@ -15,10 +15,11 @@ namespace dfpbf {
 namespace {
 
 // Removes the fluid lattice points a body takes: inside its mesh, or nearer than 1.5 r to its
-// boundary particles. A resting fluid keeps 2r (one lattice spacing) from a layer; the lattice
-// meets a face at any offset, so its first layer outside lies between t and t + 2r from the
-// body's layer for a threshold t, and t = 1.5 r centres that on 2r (t = 2r would leave a void of
-// r on average, into which a body placed in the water first falls).
+// boundary particles. The lattice meets a face at any offset, so its first layer outside lies
+// between t and t + 2r from the body's layer for a threshold t: t = 1.5 r keeps every lattice
+// particle at least 1.5 r from the layer, above the 1.2-1.4 r that water under load keeps, so no
+// shipped scene starts compressed against a body (t = r threw particles off the hull at 2 m/s in
+// the first steps of boat_in_wind; EngineSimulation.ShippedScenesStartCalmly).
 void displace_fluid(const Scene& scene, std::size_t first_body_sample, InitialState& state) {
   const double s = scene.lattice_spacing();
   const std::vector<glm::dvec3>& samples = state.boundary_positions;
@@ -53,31 +54,36 @@ void displace_fluid(const Scene& scene, std::size_t first_body_sample, InitialSt
   }
 }
 
-// A part thinner than 2r has no inside left once moved in by r: its moved vertices come out near
-// (or past) the other side. Each must stay inside, at least r / 4 from the surface (a vertex next
-// to a crease but not on it, moved along its own normal only, may end nearer than r: the per-
-// vertex inset of mesh_properties.h is not an exact offset surface).
-void check_thick_enough(const TriangleMesh& mesh, const TriangleMesh& inset, double r, const std::string& path) {
+// A part thinner than twice the inset d has no inside left once moved in by d: its moved vertices
+// come out near (or past) the other side. Each must stay inside, at least d / 4 from the surface
+// (a vertex next to a crease but not on it, moved along its own normal only, may end nearer than
+// d: the per-vertex inset of mesh_properties.h is not an exact offset surface).
+void check_thick_enough(const TriangleMesh& mesh, const TriangleMesh& inset, double r, double d_inset,
+                        const std::string& path) {
   for (std::size_t k = 0; k < inset.vertices.size(); ++k) {
     const glm::dvec3 p = inset.vertices[k];
     const double d = distance_to_mesh(mesh, p);
-    if (inside_mesh(mesh, p) && d >= 0.25 * r) continue;
+    if (inside_mesh(mesh, p) && d >= 0.25 * d_inset) continue;
     char buf[400];
     std::snprintf(buf, sizeof buf,
-                  ": too thin for particle_radius %g m: vertex v%zu moved inwards by r lies %.3g m from the surface%s "
-                  "(every part must be thicker than 2r; scale the mesh up or make r smaller)",
-                  r, k + 1, d, inside_mesh(mesh, p) ? "" : ", outside the mesh");
+                  ": too thin for particle_radius %g m: vertex v%zu moved inwards by the layer's inset %.3g m lies "
+                  "%.3g m from the surface%s (every part must be thicker than %.3g m, twice the inset; scale the mesh "
+                  "up or make r smaller)",
+                  r, k + 1, d_inset, d, inside_mesh(mesh, p) ? "" : ", outside the mesh", 2.0 * d_inset);
     throw MeshError(path + buf);
   }
 }
 
 }  // namespace
 
+double body_layer_inset(double particle_radius) { return 0.65 * particle_radius; }
+
 void sample_bodies(const Scene& scene, InitialState& state) {
   if (scene.bodies.empty()) return;
   const double spacing = scene.boundary_spacing * scene.particle_radius;
   const std::size_t first_body_sample = state.boundary_positions.size();
   state.boundary_bodies.resize(state.boundary_positions.size(), 0u);
+  state.boundary_to_surface.resize(state.boundary_positions.size(), glm::dvec3(0.0));
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
     const RigidBodySettings& rb = scene.bodies[k];
     const std::string key = "bodies[" + std::to_string(k) + "]";
@@ -88,12 +94,14 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     b.angular_velocity = rb.angular_velocity;
     b.friction = rb.friction;
     std::vector<glm::dvec3> samples;
+    std::vector<std::size_t> triangle_of;
     try {
       b.mesh = placed(load_obj_mesh(rb.mesh_path), MeshPlacement{rb.position, rb.rotation, rb.scale});
       check_closed_and_oriented(b.mesh, rb.mesh_path);
-      const TriangleMesh inset = inset_mesh(b.mesh, scene.particle_radius);
-      check_thick_enough(b.mesh, inset, scene.particle_radius, rb.mesh_path);
-      samples = poisson_disk_surface_samples(inset, spacing, static_cast<uint32_t>(rb.seed));
+      const double d_inset = body_layer_inset(scene.particle_radius);
+      const TriangleMesh inset = inset_mesh(b.mesh, d_inset);
+      check_thick_enough(b.mesh, inset, scene.particle_radius, d_inset, rb.mesh_path);
+      samples = poisson_disk_surface_samples(inset, spacing, static_cast<uint32_t>(rb.seed), 30.0, &triangle_of);
     } catch (const MeshError& e) {
       throw SceneError(scene.source_path + ": key '" + key + ".mesh': " + e.what());
     }
@@ -106,6 +114,21 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     b.count = samples.size();
     state.boundary_positions.insert(state.boundary_positions.end(), samples.begin(), samples.end());
     state.boundary_bodies.resize(state.boundary_positions.size(), static_cast<uint32_t>(k + 1));
+    // To the placed mesh's triangle that the sample's inset triangle came from, along its
+    // normal: about the inset, but exactly where the face is (the per-vertex inset tilts a
+    // triangle where its vertices join more than three planes: up to r off on the lighthouse's
+    // ledges). Static bodies only: the body clamp keeps the fluid out of those, and a zero offset
+    // leaves a dynamic body's particles out of it (docs/physics.md step 4.7 says why).
+    for (std::size_t j = 0; j < triangle_of.size(); ++j) {
+      if (rb.dynamic) {
+        state.boundary_to_surface.push_back(glm::dvec3(0.0));
+        continue;
+      }
+      const auto& tri = b.mesh.triangles[triangle_of[j]];
+      const glm::dvec3 v0 = b.mesh.vertices[tri[0]];
+      const glm::dvec3 n = glm::normalize(glm::cross(b.mesh.vertices[tri[1]] - v0, b.mesh.vertices[tri[2]] - v0));
+      state.boundary_to_surface.push_back(glm::dot(v0 - samples[j], n) * n);
+    }
     state.bodies.push_back(std::move(b));
   }
   displace_fluid(scene, first_body_sample, state);

@@ -1,7 +1,8 @@
 // Turns the scene's rigid bodies into boundary particles (paper section 4.2): each mesh, placed,
-// moved inwards by one particle radius and Poisson-disk sampled at the boundary spacing, so that
-// the fluid, which keeps about a radius from a boundary particle layer, meets the mesh's own
-// surface (docs/physics.md, "Rigid bodies"). Used by the engine and the reference alike.
+// moved inwards by 0.65 r (body_layer_inset) and Poisson-disk sampled at the boundary spacing, so
+// that the fluid, which under load keeps about 1.3 r from a boundary particle layer, leaves the
+// mesh's own volume free (docs/physics.md, "Rigid bodies"). Used by the engine and the reference
+// alike.
 #pragma once
 
 #include "scene/sampling.h"
@@ -14,5 +15,9 @@ namespace dfpbf {
 // cannot be read or sampled. Fluid particles whose lattice point lies inside a body (or within
 // 1.5 r of its samples) are removed, so that a body placed in the water displaces it.
 void sample_bodies(const Scene& scene, InitialState& state);
+
+// How far a body's layer lies inside its mesh, m: 0.65 r (docs/physics.md, "Rigid bodies", says
+// why). The contacts use it too: two bodies touch where their layers come within twice this.
+double body_layer_inset(double particle_radius);
 
 }  // namespace dfpbf

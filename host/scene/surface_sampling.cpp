@@ -18,12 +18,15 @@ double unit(std::mt19937& rng) {
   return (static_cast<double>(a) * 67108864.0 + static_cast<double>(b)) * (1.0 / 9007199254740992.0);
 }
 
-// A uniform point of the surface: a triangle by area, then a point of it (Osada et al. 2002).
-glm::dvec3 surface_point(const TriangleMesh& m, const std::vector<double>& cumulative, std::mt19937& rng) {
+// A uniform point of the surface: a triangle by area (its index to *triangle), then a point of it
+// (Osada et al. 2002).
+glm::dvec3 surface_point(const TriangleMesh& m, const std::vector<double>& cumulative, std::mt19937& rng,
+                         std::size_t* triangle) {
   const double u = unit(rng) * cumulative.back();
   const std::size_t t = std::min(static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) -
                                                           cumulative.begin()),
                                  cumulative.size() - 1);
+  *triangle = t;
   const auto& tri = m.triangles[t];
   const double r1 = std::sqrt(unit(rng)), r2 = unit(rng);
   return (1.0 - r1) * m.vertices[tri[0]] + r1 * (1.0 - r2) * m.vertices[tri[1]] + r1 * r2 * m.vertices[tri[2]];
@@ -68,7 +71,9 @@ class SampleGrid {
 }  // namespace
 
 std::vector<glm::dvec3> poisson_disk_surface_samples(const TriangleMesh& mesh, double spacing, uint32_t seed,
-                                                     double candidates_per_sample) {
+                                                     double candidates_per_sample,
+                                                     std::vector<std::size_t>* triangle_of) {
+  if (triangle_of) triangle_of->clear();
   if (!(spacing > 0.0)) throw MeshError("Poisson-disk sampling: the spacing must be positive");
   std::vector<double> cumulative;
   double area = 0.0;
@@ -88,10 +93,12 @@ std::vector<glm::dvec3> poisson_disk_surface_samples(const TriangleMesh& mesh, d
   SampleGrid grid(spacing);
   std::vector<glm::dvec3> out;
   for (long long k = 0; k < static_cast<long long>(count); ++k) {
-    const glm::dvec3 p = surface_point(mesh, cumulative, rng);
+    std::size_t t = 0;
+    const glm::dvec3 p = surface_point(mesh, cumulative, rng, &t);
     if (!grid.free_at(p)) continue;
     grid.add(p);
     out.push_back(p);
+    if (triangle_of) triangle_of->push_back(t);
   }
   return out;
 }

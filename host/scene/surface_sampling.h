@@ -15,8 +15,10 @@ namespace dfpbf {
 // Dart throwing over dense candidates: `candidates_per_sample` candidates a sample of a hexagonal
 // packing at this spacing are drawn uniformly by area, then taken in draw order when no sample
 // taken before lies within `spacing`. Throws MeshError for a spacing that is not positive or that
-// would give more than 50 million candidates.
+// would give more than 50 million candidates. Where `triangle_of` is given, it receives the index
+// of the triangle each sample lies on (for its normal).
 std::vector<glm::dvec3> poisson_disk_surface_samples(const TriangleMesh& mesh, double spacing, uint32_t seed,
-                                                     double candidates_per_sample = 30.0);
+                                                     double candidates_per_sample = 30.0,
+                                                     std::vector<std::size_t>* triangle_of = nullptr);
 
 }  // namespace dfpbf

@@ -47,6 +47,11 @@ void solve_density(SubstepContext& c, const SolverSettings& s, const DensityPara
   const StopRule rule{s.density_error, s.min_density_iterations, s.max_density_iterations,
                       s.max_density_error > 0.0 ? s.max_density_error : 1e300};
   const SolveResult d = c.backend.density_solve(p, rule);
+  // The density solve's reaction on the bodies with grad W_ib where the solve left x* (the body
+  // clamp moves some of them next, and a particle pushed back out of a body would turn its
+  // gradient around); the velocity solve's and the clamp's come in finish_substep.
+  c.backend.accumulate_body_impulses(static_cast<float>(c.dt));
+  c.backend.clamp_to_bodies();
   StepReport& r = c.report;
   r.density_iterations += d.iterations;
   r.density_error = d.error;

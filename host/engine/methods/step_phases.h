@@ -27,7 +27,8 @@ class PhaseScope {
 // A4 lines 1-5: v += dt g, x* = x + dt v, then the grid and the neighbour sets at x*.
 void predict_and_find_neighbours(SubstepContext& c);
 // A4 line 6, Algorithm A1 under its stop rule (solver.density_error, the iteration bounds and
-// solver.max_density_error); the warm start first where solver.warm_start > 0.
+// solver.max_density_error); the warm start first where solver.warm_start > 0; then the body clamp
+// (step 4.7).
 void solve_density(SubstepContext& c, const SolverSettings& s, const DensityParams& p);
 // A4 lines 8-10: v = (x* - x) / dt, the artificial viscosity, the wind.
 void update_velocities(SubstepContext& c, const SolverSettings& s);
