@@ -201,7 +201,7 @@ class CudaBackend final : public Backend {
   }
 
   void accumulate_body_impulses(float dt) override;
-  void clamp_to_bodies() override {
+  void clamp_to_bodies(float dt) override {
     if (config_.body_clamp_margin <= 0.0f || bsurface_.size() != bx_.size() || n_ == 0) return;
     const bool keep = config_.collect_body_forces;
     if (keep) {
@@ -210,8 +210,9 @@ class CudaBackend final : public Backend {
       pushed_ = true;
     }
     launch_.each(n_,
-                 BodyClampPhase{neighbourhood(), xp_.data(), bsurface_.data(), bbody_.data(), config_.body_clamp_margin,
-                                keep ? push_.data() : nullptr, keep ? push_body_.data() : nullptr},
+                 BodyClampPhase{neighbourhood(), xp_.data(), x_.data(), bsurface_.data(), bbody_.data(),
+                                config_.body_clamp_margin, config_.particle_radius, dt, keep ? push_.data() : nullptr,
+                                keep ? push_body_.data() : nullptr},
                  "body_clamp");
   }
   std::vector<BodyImpulse> take_body_impulses() override {

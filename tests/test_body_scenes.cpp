@@ -1,10 +1,10 @@
 // The shipped scenes with bodies (issue 17): no fluid particle ever inside the lighthouse, the
-// lifebuoy or the hull. Not met yet: the single boundary layer lets particles through where the
-// wave hits hard (a few particles of thousands at r = 0.04 m on the CPU; the GPU machine's
-// figures at the shipped r are in bench/RESULTS.md, "Issue 17"), so these run only when asked:
+// lifebuoy or the hull, checked every fifth step of the first 200. The single boundary layer
+// alone lets particles through where the wave hits hard; the body clamp (docs/physics.md step
+// 4.7) keeps them out. By default on the CPU at r = 0.04 m (about 20 s a scene on 2 cores);
+// another backend or radius when asked:
 //   DFPBF_BODY_SCENES=cpu:0.04   (backend, particle radius; "shipped" keeps the scene's)
-//   DFPBF_BODY_SCENES=cuda:shipped
-// and report skipped otherwise.
+//   DFPBF_BODY_SCENES=cuda:shipped   (reports skipped where no GPU is)
 #include "cuda_test_support.h"
 #include "engine_test_support.h"
 
@@ -29,11 +29,13 @@ TriangleMesh posed_mesh(const RigidBodies& bodies, std::size_t k) {
 }
 
 void expect_no_fluid_inside(const std::string& name, int steps) {
-  const char* how = std::getenv("DFPBF_BODY_SCENES");
-  if (!how) GTEST_SKIP() << "known to fail (issue 17): set DFPBF_BODY_SCENES=cpu:0.04 or cuda:shipped to run it";
+  const char* asked = std::getenv("DFPBF_BODY_SCENES");
+  const char* how = asked && *asked ? asked : "cpu:0.04";
   const std::string h = how;
   const std::size_t colon = h.find(':');
   const std::string backend = h.substr(0, colon), radius = colon == std::string::npos ? "shipped" : h.substr(colon + 1);
+  std::string why_no_gpu;
+  if (backend == "cuda" && !test::gpu_usable(&why_no_gpu)) GTEST_SKIP() << "no usable GPU: " << why_no_gpu;
   std::vector<SceneOverride> overrides;
   if (radius != "shipped") overrides.push_back({"particle_radius", radius});
   const Scene s = load_scene(std::string(DFPBF_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);

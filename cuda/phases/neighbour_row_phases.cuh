@@ -129,7 +129,7 @@ struct BoundaryReactionPhase {
     ReactionImpulse r = boundary_reaction(i, nb, boundary_body, body, weight, lanes);
     if (!writes) return;
     if (push && push_body[i] == body) {
-      const Vec3 j = (-mass * inv_dt) * push[i];  // what the clamp gave particle i
+      const Vec3 j = (-mass * inv_dt) * push[i];  // push = dt dv: the momentum the clamp gave particle i
       r.impulse += j;
       r.moment += cross(nb.x[i], j);
     }
@@ -138,21 +138,27 @@ struct BoundaryReactionPhase {
   }
 };
 
-// Step 4.7 (body_clamp.cuh): x*_i moved out of the rigid bodies. Where `push` is set (forces
-// collected) the push and its body are kept for BoundaryReactionPhase, one a sub-step.
+// Step 4.7 (body_clamp.cuh): x*_i moved out of the rigid bodies, x_i with it less dt dv, so that
+// step 5's velocity (x*_i - x_i) / dt is the particle's velocity plus dv. Where `push` is set
+// (forces collected) dt dv and its body are kept for BoundaryReactionPhase, one a sub-step.
 struct BodyClampPhase {
   Neighbourhood nb;  // nb.x is xp
   Vec3* xp;
+  Vec3* x;
   const Vec3* to_surface;
   const uint32_t* boundary_body;
-  float margin;
+  float margin, reach, dt;
   Vec3* push;
   uint32_t* push_body;
   DFPBF_HD void operator()(uint32_t i) const {
-    const BodyPush p = body_clamp_push(i, nb, to_surface, boundary_body, margin);
-    if (p.body != kNoBody) xp[i] += p.dx;
+    const Vec3 vi = (1.0f / dt) * (xp[i] - x[i]);
+    const BodyPush p = body_clamp_push(i, nb, to_surface, boundary_body, margin, reach, vi);
+    if (p.body != kNoBody) {
+      xp[i] += p.dx;
+      x[i] += p.dx - dt * p.dv;
+    }
     if (push) {
-      push[i] = p.dx;
+      push[i] = dt * p.dv;
       push_body[i] = p.body;
     }
   }

@@ -144,9 +144,10 @@ class Backend {
   virtual void start_density_solve(float omega) = 0;
   // Step 4, one iteration (4.1-4.6).
   virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;
-  // Step 4.7, after the density solve: x* moved out of the rigid bodies (body_clamp.cuh); does
-  // nothing where config.body_clamp_margin is 0 or the boundary set has no to_surface.
-  virtual void clamp_to_bodies() = 0;
+  // Step 4.7, after the density solve: x* moved out of the rigid bodies, x with it so that the
+  // velocity of step 5 keeps all but its approach to the face (body_clamp.cuh); does nothing
+  // where config.body_clamp_margin is 0 or the boundary set has no to_surface.
+  virtual void clamp_to_bodies(float dt) = 0;
   // Step 5.
   virtual void update_velocities(float dt) = 0;
   // Step 6.

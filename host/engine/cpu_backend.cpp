@@ -137,7 +137,7 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
 }
 
-void CpuBackend::clamp_to_bodies() {
+void CpuBackend::clamp_to_bodies(float dt) {
   if (config_.body_clamp_margin <= 0.0f || boundary_.to_surface.empty()) return;
   const uint32_t n = fluid_count();
   const bool keep = config_.collect_body_forces;
@@ -145,8 +145,8 @@ void CpuBackend::clamp_to_bodies() {
     push_.resize(n);
     push_body_.resize(n);
   }
-  parallel_for(n, BodyClampPhase{neighbourhood(), xp_.data(), boundary_.to_surface.data(), boundary_.body.data(),
-                                 config_.body_clamp_margin, keep ? push_.data() : nullptr,
+  parallel_for(n, BodyClampPhase{neighbourhood(), xp_.data(), x_.data(), boundary_.to_surface.data(),
+                                 boundary_.body.data(), config_.body_clamp_margin, config_.particle_radius, dt, keep ? push_.data() : nullptr,
                                  keep ? push_body_.data() : nullptr});
 }
 

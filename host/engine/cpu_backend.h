@@ -27,7 +27,7 @@ class CpuBackend final : public Backend {
   void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
   DensityIterationResult density_iteration(const DensityParams& p) override;
-  void clamp_to_bodies() override;
+  void clamp_to_bodies(float dt) override;
   void update_velocities(float dt) override;
   void apply_viscosity(float dt, float nu) override;
   void apply_wind(const WindStep& wind) override;

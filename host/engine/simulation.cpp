@@ -35,10 +35,7 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   c.collect_body_forces = scene.has_dynamic_bodies();
   // 0.05 r: body_clamp.cuh says why.
-  // Only static bodies are clamped (step 4.7): a scene whose bodies all move skips the pass.
-  bool any_static = false;
-  for (const RigidBodySettings& b : scene.bodies) any_static = any_static || !b.dynamic;
-  c.body_clamp_margin = scene.clamp_to_container && any_static ? 0.05f * c.particle_radius : 0.0f;
+  c.body_clamp_margin = scene.clamp_to_container && !scene.bodies.empty() ? 0.05f * c.particle_radius : 0.0f;
   return c;
 }
 

@@ -147,14 +147,22 @@ void ReferenceSolver::apply_position_correction(const std::vector<double>& lambd
 }
 
 // 4.7, the body clamp (docs/physics.md): the body particle nearest to x*_i among its boundary
-// neighbours (the first of equal distances in the set's order) stands for the body's surface
-// there, the plane through x_b + f_b normal to f_b (f_b its to_surface); where x*_i lies inside
-// that plane, it moves out along f_b to 0.05 r beyond it, and the body takes the reaction
-// -m dx / dt at x*_i.
+// neighbours (the first of equal distances in the set's order) and, of its body's particles
+// within r more than that distance, not in front of its plane and with normals less than about
+// 95 degrees from its (n_b . n_b0 >= -0.1), the one whose face plane
+// (through x_b + f_b, normal to f_b, f_b its to_surface) leaves x*_i furthest out, stand for
+// the body's surface there; where x*_i lies less than 0.05 r out of that plane, it moves out
+// along f_b to 0.05 r beyond it, x_i with it, so that its velocity (x*_i - x_i) / dt loses only
+// its approach to the face relative to that body particle, dv = -min(0, (v_i - u_b) . n) n;
+// the body takes the reaction -m dv at x*_i.
 void ReferenceSolver::clamp_to_bodies() {
   if (!scene_.clamp_to_container || scene_.bodies.empty() || to_surface_.empty()) return;
-  const double margin = 0.05 * scene_.particle_radius;
+  const double r = scene_.particle_radius, margin = 0.05 * r;
   const double m = scene_.rest_density * volume_;
+  const auto out_of_face = [&](std::size_t i, int b) {
+    const glm::dvec3 n = glm::normalize(to_surface_[b]);
+    return glm::dot(xp_[i] - xb_[b], n) - glm::length(to_surface_[b]);
+  };
   for (std::size_t i = 0; i < xp_.size(); ++i) {
     int nearest = -1;
     double best = 0.0;
@@ -166,16 +174,28 @@ void ReferenceSolver::clamp_to_bodies() {
         best = d2;
       }
     }
-    if (nearest < 0) continue;
-    const glm::dvec3 f = to_surface_[nearest];
-    const double offset = glm::length(f);
-    if (!(offset > 0.0)) continue;
-    const glm::dvec3 n = f / offset;
-    const double s = glm::dot(xp_[i] - xb_[nearest], n) - offset;  // out of the face
-    if (s >= 0.0) continue;
+    if (nearest < 0 || !(glm::length(to_surface_[nearest]) > 0.0)) continue;
+    const double within = std::sqrt(best) + r;
+    int face = nearest;
+    double s = out_of_face(i, nearest);
+    for (int b : nb_[i]) {
+      if (b == nearest || body_of_[b] != body_of_[nearest] || !(glm::length(to_surface_[b]) > 0.0)) continue;
+      if (glm::length(xp_[i] - xb_[b]) > within || glm::dot(xb_[b] - xb_[nearest], to_surface_[nearest]) > 0.0) continue;
+      if (glm::dot(glm::normalize(to_surface_[b]), glm::normalize(to_surface_[nearest])) < -0.1) continue;
+      const double sb = out_of_face(i, b);
+      if (sb > s) {
+        s = sb;
+        face = b;
+      }
+    }
+    if (s >= margin) continue;
+    const glm::dvec3 n = glm::normalize(to_surface_[face]);
     const glm::dvec3 dx = (margin - s) * n;
+    const double approach = glm::dot((xp_[i] - x_[i]) / dt_ - ub_[face], n);
+    const glm::dvec3 dv = approach < 0.0 ? -approach * n : glm::dvec3(0.0);
     xp_[i] += dx;
-    const glm::dvec3 j = -m * dx / dt_;
+    x_[i] += dx - dt_ * dv;
+    const glm::dvec3 j = -m * dv;
     impulse_ += j;
     angular_impulse_ += glm::cross(xp_[i], j);
     body_impulse_[body_of_[nearest]] += j;

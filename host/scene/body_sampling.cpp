@@ -117,13 +117,8 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     // To the placed mesh's triangle that the sample's inset triangle came from, along its
     // normal: about the inset, but exactly where the face is (the per-vertex inset tilts a
     // triangle where its vertices join more than three planes: up to r off on the lighthouse's
-    // ledges). Static bodies only: the body clamp keeps the fluid out of those, and a zero offset
-    // leaves a dynamic body's particles out of it (docs/physics.md step 4.7 says why).
+    // ledges). The body clamp keeps the fluid out of the bodies with it (docs/physics.md step 4.7).
     for (std::size_t j = 0; j < triangle_of.size(); ++j) {
-      if (rb.dynamic) {
-        state.boundary_to_surface.push_back(glm::dvec3(0.0));
-        continue;
-      }
       const auto& tri = b.mesh.triangles[triangle_of[j]];
       const glm::dvec3 v0 = b.mesh.vertices[tri[0]];
       const glm::dvec3 n = glm::normalize(glm::cross(b.mesh.vertices[tri[1]] - v0, b.mesh.vertices[tri[2]] - v0));

@@ -114,8 +114,9 @@ Section<Scene> boundary_section() {
             "side (the collision response of Macklin & Müller; "
             "[physics.md, step 4.6](physics.md#one-step-algorithm-a4)), "
             "so that fast particles cannot tunnel through the single boundary layer; with bodies, also move every "
-            "fluid particle that the density solve left inside a static body's mesh to 0.05 r beyond its face, along "
-            "the nearest body particle's face normal ([physics.md, step 4.7](physics.md#one-step-algorithm-a4))");
+            "fluid particle that the density solve left inside a body's mesh (or less than 0.05 r out of it) to "
+            "0.05 r beyond its face, along the nearest body particle's face normal, keeping its velocity but for "
+            "its approach to the face ([physics.md, step 4.7](physics.md#one-step-algorithm-a4))");
   finish(s, Scene{});
   return s;
 }

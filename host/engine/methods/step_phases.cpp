@@ -51,7 +51,7 @@ void solve_density(SubstepContext& c, const SolverSettings& s, const DensityPara
   // clamp moves some of them next, and a particle pushed back out of a body would turn its
   // gradient around); the velocity solve's and the clamp's come in finish_substep.
   c.backend.accumulate_body_impulses(static_cast<float>(c.dt));
-  c.backend.clamp_to_bodies();
+  c.backend.clamp_to_bodies(static_cast<float>(c.dt));
   StepReport& r = c.report;
   r.density_iterations += d.iterations;
   r.density_error = d.error;
