@@ -54,7 +54,7 @@ TEST(BodyClamp, EachSampleKnowsItsWayToItsFace) {
 // moves out along its normal to the margin, and loses its velocity into the face relative to
 // the sample): random layers of samples of bodies 0-2, moving, with random offsets to their
 // faces, and random fluid particles around them, moving.
-TEST(BodyClamp, PushTakesAParticleInsideTheNearestFaceOutToTheMargin) {
+TEST(BodyClamp, PushTakesAParticleInsideItsFaceOutToTheMargin) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   const float margin = 0.05f;
@@ -96,7 +96,8 @@ TEST(BodyClamp, PushTakesAParticleInsideTheNearestFaceOutToTheMargin) {
       if (k == nearest || body[k] != body[nearest] || dist(k) > dist(nearest) + reach) continue;
       const Vec3 d = bx[k] - bx[nearest];
       if (dot(d, to_surface[nearest]) > 0.0f) continue;
-      const glm::dvec3 fk(to_surface[k].x, to_surface[k].y, to_surface[k].z), fn(to_surface[nearest].x, to_surface[nearest].y, to_surface[nearest].z);
+      const glm::dvec3 fk(to_surface[k].x, to_surface[k].y, to_surface[k].z);
+      const glm::dvec3 fn(to_surface[nearest].x, to_surface[nearest].y, to_surface[nearest].z);
       if (glm::dot(glm::normalize(fk), glm::normalize(fn)) < -0.1) continue;
       if (out(k) > out(face)) face = k;
     }

@@ -4,8 +4,8 @@
 // samples. After the density solve, a body particle b near fluid particle i in its boundary row
 // stands for the body's surface there (which one: body_clamp_push): f_b, its to_surface, runs
 // from x_b to its mesh face along the face's outward normal n_b (|f_b| is about the layer's
-// inset), so the face is the plane (x - x_b) . n_b = |f_b|. Where x*_i lies inside that plane or less than the margin
-// beyond it, it moves out along n_b to the margin. A margin of 0.05 r keeps a clamped centre
+// inset), so the face is the plane (x - x_b) . n_b = |f_b|. Where x*_i lies inside that plane or
+// less than the margin beyond it, it moves out along n_b to the margin. A margin of 0.05 r keeps a clamped centre
 // clearly outside the mesh despite float rounding and the curvature between samples (on the
 // lifebuoy's saddle-shaped inner side a centre just outside the nearest sample's plane was
 // 4e-5 m inside the mesh); water under load keeps about 0.65 r out of the face, so the clamp

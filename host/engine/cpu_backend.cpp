@@ -146,8 +146,8 @@ void CpuBackend::clamp_to_bodies(float dt) {
     push_body_.resize(n);
   }
   parallel_for(n, BodyClampPhase{neighbourhood(), xp_.data(), x_.data(), boundary_.to_surface.data(),
-                                 boundary_.body.data(), config_.body_clamp_margin, config_.particle_radius, dt, keep ? push_.data() : nullptr,
-                                 keep ? push_body_.data() : nullptr});
+                                 boundary_.body.data(), config_.body_clamp_margin, config_.particle_radius, dt,
+                                 keep ? push_.data() : nullptr, keep ? push_body_.data() : nullptr});
 }
 
 void CpuBackend::update_velocities(float dt) {
