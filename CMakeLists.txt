@@ -71,7 +71,8 @@ add_library(dfpbf_reference STATIC
   host/reference/reference_velocity.cpp
   host/reference/reference_wind.cpp
   host/reference/reference_rigid_bodies.cpp
-  host/reference/reference_methods.cpp)
+  host/reference/reference_methods.cpp
+  host/reference/reference_dfsph.cpp)
 target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 
 # The engine: per-particle physics in cuda/ (inline __host__ __device__), the OpenMP backend
@@ -90,7 +91,8 @@ add_library(dfpbf_engine STATIC
   host/engine/method_registry.cpp
   host/engine/methods/step_phases.cpp
   host/engine/methods/pbf_method.cpp
-  host/engine/methods/dfpbf_method.cpp)
+  host/engine/methods/dfpbf_method.cpp
+  host/engine/methods/dfsph_method.cpp)
 target_include_directories(dfpbf_engine PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dfpbf_engine PUBLIC dfpbf_scene OpenMP::OpenMP_CXX)
 if(DFPBF_HAVE_CUDA)
@@ -99,7 +101,8 @@ if(DFPBF_HAVE_CUDA)
   target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
                                     cuda/solve_control.cu cuda/render_attributes.cu
                                     cuda/perlin_noise_device.cu cuda/body_impulse_sum.cu
-                                    cuda/rigid_boundary_device.cu)
+                                    cuda/rigid_boundary_device.cu cuda/dfsph_device.cu
+                                    cuda/bare_neighbour_timing.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)

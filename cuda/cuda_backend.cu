@@ -6,13 +6,16 @@
 // once a step, and the output asked for.
 #include "engine/cuda_backend.h"
 
+#include "cuda/bare_neighbour_timing.cuh"
 #include "cuda/body_impulse_sum.cuh"
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/device_buffer.cuh"
 #include "cuda/counting_sort_grid.cuh"
 #include "cuda/device_solver.cuh"
+#include "cuda/dfsph_device.cuh"
 #include "cuda/launch_per_particle.cuh"
 #include "cuda/ordered_reduction.cuh"
+#include "cuda/phases/dfsph_phases.cuh"
 #include "cuda/phases/grid_phases.cuh"
 #include "cuda/phases/neighbour_row_phases.cuh"
 #include "cuda/phases/particle_update_phases.cuh"
@@ -112,6 +115,8 @@ class CudaBackend final : public Backend {
     for (auto* a : {&x_, &xp_, &v_}) reorder(*a, delta_);
     reorder(id_, scratch_id_);
     if (config_.warm_start > 0.0f) reorder(multiplier_sum_, divergence_);
+    for (DeviceBuffer<float>& sum : dfsph_.sums())
+      if (sum.size() == n_) reorder(sum, divergence_);
     const GridView fluid{config_.grid, xp_.data(), grid_.cell_start()};
     const GridView boundary{config_.grid, bx_.data(), boundary_cell_start_.data()};
     // Counts go straight into the offset arrays and are scanned in place (CUB allows it).
@@ -198,6 +203,29 @@ class CudaBackend final : public Backend {
       launch_.each(n_, apply, "velocity_apply", solver_->gate(k));
     });
     return SolveResult{r.iterations, r.error, r.max};
+  }
+
+  void compute_density_and_alpha(float epsilon) override {
+    launch_.each_lanes(n_, DfsphFactorPhase{neighbourhood(), epsilon, density_.data(), alpha_.data()}, "dfsph_factor");
+  }
+  void accelerate(float dt) override {
+    launch_.each(n_, AcceleratePhase{v_.data(), config_.gravity, dt}, "accelerate");
+  }
+  void advect(float dt) override {
+    launch_.each(n_, AdvectPhase{v_.data(), x_.data(), xp_.data(), dt, config_.clamp}, "advect");
+  }
+
+  void dfsph_start(DfsphSolver which, float dt, float carry, float omega) override {
+    dfsph_.start(dfsph_arrays(), which == DfsphSolver::density, dt, carry, omega, launch_, stream_);
+  }
+  DensityIterationResult dfsph_iteration(DfsphSolver which, float dt, float omega) override {
+    const SolveResult r = dfsph_solve(which, dt, omega, one_iteration());
+    return DensityIterationResult{r.error, r.max_density};
+  }
+  SolveResult dfsph_solve(DfsphSolver which, float dt, float omega, const StopRule& rule) override {
+    const DfsphDeviceResult r =
+        dfsph_.solve(dfsph_arrays(), which == DfsphSolver::density, dt, omega, rule, launch_, *solver_, stream_);
+    return SolveResult{r.iterations, r.error, r.max_density};
   }
 
   void accumulate_body_impulses(float dt) override;
@@ -338,6 +366,11 @@ class CudaBackend final : public Backend {
         cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, a.data(), a.data(), static_cast<int>(n_ + 1), stream_));
   }
 
+  DfsphDeviceArrays dfsph_arrays() {
+    return DfsphDeviceArrays{neighbourhood(), v_.data(),     density_.data(), alpha_.data(), lambda_.data(),
+                             delta_.data(),   partial_.data(), total_.data(),   n_};
+  }
+
   // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13).
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega, SolveGate gate) {
     launch_.each_lanes(n_, CorrectionPhase{neighbourhood(), lambda, scorr, delta_.data()}, "correction", nullptr, gate);
@@ -397,6 +430,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<float> alpha_, lambda_, density_, divergence_;
   DeviceBuffer<float> carried_, multiplier_sum_;          // the warm start's (cpu_backend.h)
   DeviceBuffer<float> lambda_sum_, velocity_lambda_sum_;  // forces on bodies (cpu_backend.h)
+  DfsphDevice dfsph_;                                     // DFSPH's solvers and warm-start sums
   // The boundary (backend.h, BoundarySet).
   DeviceBuffer<Vec3> bx_, bv_, bsurface_;
   DeviceBuffer<float> bvol_;
@@ -526,25 +560,8 @@ std::array<double, kPhaseCount> CudaBackend::take_phase_times() {
 }
 
 double CudaBackend::time_bare_neighbour_pass(int repeats) {
-  if (n_ == 0 || repeats <= 0) return 0.0;
   const GridView fluid{config_.grid, xp_.data(), grid_.cell_start()};
-  std::vector<double> times;
-  cudaEvent_t a, b;
-  DFPBF_CUDA_CHECK(cudaEventCreate(&a));
-  DFPBF_CUDA_CHECK(cudaEventCreate(&b));
-  for (int r = 0; r < repeats + 2; ++r) {  // two warm-up launches
-    DFPBF_CUDA_CHECK(cudaEventRecord(a, stream_));
-    launch_.each(n_, BareNeighbourPhase{fluid, config_.kernel, divergence_.data()}, "bare_pass");
-    DFPBF_CUDA_CHECK(cudaEventRecord(b, stream_));
-    DFPBF_CUDA_CHECK(cudaEventSynchronize(b));
-    float ms = 0.0f;
-    DFPBF_CUDA_CHECK(cudaEventElapsedTime(&ms, a, b));
-    if (r >= 2) times.push_back(ms);
-  }
-  DFPBF_CUDA_CHECK(cudaEventDestroy(a));
-  DFPBF_CUDA_CHECK(cudaEventDestroy(b));
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  return median_bare_neighbour_pass_ms(fluid, config_.kernel, divergence_.data(), n_, repeats, launch_, stream_);
 }
 
 std::size_t CudaBackend::device_bytes() const {

@@ -39,7 +39,7 @@ std::unique_ptr<TimeStepMethod> make_gravity_only_method(const Scene& scene) {
 MethodRegistry registry_with_gravity_only() {
   MethodRegistry r = builtin_methods();
   r.add({"gravity_only", "explicit gravity, no constraints (the guide's example)", {0.0, 0.01}, false,
-         make_gravity_only_method});
+         true, make_gravity_only_method});
   return r;
 }
 
@@ -85,6 +85,6 @@ TEST(AddAMethod, AMethodNotInTheRegistryIsRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("rdfpbf"), std::string::npos) << "lists the known methods: " << e.what();
   }
   MethodRegistry r = registry_with_gravity_only();
-  EXPECT_THROW(r.add({"gravity_only", "again", {0.0, 0.0}, false, make_gravity_only_method}), std::invalid_argument);
-  EXPECT_THROW(r.add({"nameless", "no factory", {0.0, 0.0}, false, nullptr}), std::invalid_argument);
+  EXPECT_THROW(r.add({"gravity_only", "again", {0.0, 0.0}, false, true, make_gravity_only_method}), std::invalid_argument);
+  EXPECT_THROW(r.add({"nameless", "no factory", {0.0, 0.0}, false, true, nullptr}), std::invalid_argument);
 }

@@ -40,7 +40,7 @@ TEST(SceneEnums, NamesAndProperties) {
 // same solvers.
 TEST(MethodRegistry, DefaultsAndSolvers) {
   const dfpbf::MethodRegistry& m = dfpbf::builtin_methods();
-  EXPECT_EQ(m.names(), (std::vector<std::string>{"pbf", "rpbf", "dfpbf", "rdfpbf", "pbf_equality"}));
+  EXPECT_EQ(m.names(), (std::vector<std::string>{"pbf", "rpbf", "dfpbf", "rdfpbf", "pbf_equality", "dfsph"}));
   const auto omega = [&](const char* n) { return m.find(n)->defaults.omega; };
   const auto epsilon = [&](const char* n) { return m.find(n)->defaults.epsilon; };
   EXPECT_EQ(epsilon("pbf"), 1e-6);
@@ -53,6 +53,8 @@ TEST(MethodRegistry, DefaultsAndSolvers) {
   EXPECT_EQ(omega("dfpbf"), 0.0);
   EXPECT_EQ(omega("rpbf"), 0.1);
   EXPECT_EQ(omega("rdfpbf"), 0.1);
+  EXPECT_EQ(omega("dfsph"), 0.0);
+  EXPECT_EQ(epsilon("dfsph"), 0.01);
   EXPECT_EQ(m.find("nope"), nullptr);
   for (const dfpbf::MethodEntry& e : m.entries()) {
     SCOPED_TRACE(e.name);
@@ -60,6 +62,8 @@ TEST(MethodRegistry, DefaultsAndSolvers) {
     EXPECT_EQ(e.velocity_solver, r.velocity_solver);
     EXPECT_EQ(r.equality, e.name == "pbf_equality");
     EXPECT_EQ(r.alpha_every_iteration, !e.velocity_solver);
+    EXPECT_EQ(r.dfsph, e.name == "dfsph");
+    EXPECT_EQ(e.rigid_bodies, e.name != "dfsph");
     EXPECT_FALSE(e.summary.empty());
   }
   EXPECT_THROW(dfpbf::reference::reference_method("nope"), std::invalid_argument);

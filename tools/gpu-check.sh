@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
@@ -20,7 +20,10 @@
 #   blow-up at step 53; bodies the rigid bodies of issue 17: their GPU tests, the shipped body
 #   scenes checked for fluid inside the bodies, compute-sanitizer on the lifebuoy, the cost of a
 #   dynamic body (lifebuoy dynamic against the same scene with it static, interleaved) and the
-#   body scenes' step rates, and a short lifebuoy run with frames)
+#   body scenes' step rates, and a short lifebuoy run with frames; reproduce the paper's tables
+#   and figures in full mode (tools/reproduce.py --backend cuda) into $OUT/reproduce, only the
+#   frames its figures show kept; the plots need matplotlib, which the GPU machine lacks: fetch
+#   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -32,7 +35,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies)
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -110,6 +113,8 @@ if has compare; then
     $BIN compare scenes/$s.json --backend cuda --steps 20 >"$OUT/compare-$s.log" 2>&1
     note "compare $s (cuda vs reference, 20 steps): $(tail -1 "$OUT/compare-$s.log")"
   done
+  $BIN compare scenes/dam_break_19k.json --method dfsph --backend cuda --steps 20 >"$OUT/compare-dfsph-19k.log" 2>&1
+  note "compare dam_break_19k dfsph (cuda vs reference, 20 steps): $(tail -1 "$OUT/compare-dfsph-19k.log")"
 fi
 
 # The small rdfpbf dam break the compute-sanitizer runs use: tiny_scene NAME STEPS [MORE] writes
@@ -143,6 +148,13 @@ if has bench; then
   for s in 19k 35k 58k 73k; do
     $BIN bench scenes/dam_break_$s.json --backend cuda --steps 200 --warmup 20 --csv "$OUT/bench-cuda-$s.csv" \
       >"$OUT/bench-cuda-$s.log" 2>&1 && note "$(bench_line cuda-$s "$OUT/bench-cuda-$s.csv")"
+  done
+  # DFSPH beside it (issue 18), on the 34.7k and 73.4k dam breaks.
+  for s in 35k 73k; do
+    $BIN bench scenes/dam_break_$s.json --method dfsph --backend cuda --steps 200 --warmup 20 \
+      --csv "$OUT/bench-cuda-dfsph-$s.csv" >"$OUT/bench-cuda-dfsph-$s.log" 2>&1 &&
+      note "$(bench_line cuda-dfsph-$s "$OUT/bench-cuda-dfsph-$s.csv")" ||
+      note "dfsph $s: FAILED ($(tail -2 "$OUT/bench-cuda-dfsph-$s.log" | tr '\n' ' '))"
   done
   OMP_NUM_THREADS=$(nproc) $BIN bench scenes/dam_break_73k.json --backend cpu --steps 40 --warmup 5 \
     --csv "$OUT/bench-cpu16-73k.csv" >"$OUT/bench-cpu16-73k.log" 2>&1 &&
@@ -261,6 +273,13 @@ if has tables; then
   tools/paper-tables.sh --backend cuda --bin $BIN --out "$OUT/tables" >"$OUT/tables.md" 2>"$OUT/tables.err"
   note "paper tables: rc $? ($OUT/tables.md)"
   cat "$OUT/tables.md" "$OUT/tables.err"
+fi
+
+if has reproduce; then
+  python3 tools/reproduce.py --backend cuda --bin $BIN --out "$OUT/reproduce" --report "$OUT/reproduce/REPRODUCTION.md" \
+    --prune-frames >"$OUT/reproduce.log" 2>&1
+  note "reproduce (full mode): rc $? ($OUT/reproduce/REPRODUCTION.md), $(grep -c '\] .* failed (' "$OUT/reproduce.log") failed runs"
+  grep -E 'failed|unavailable' "$OUT/reproduce.log" | head -20
 fi
 
 stress_run() {  # name scene args...: a whole run, its last line and safeguards in the summary

@@ -22,6 +22,17 @@ DFPBF_HD inline void predict_position(Vec3& v, Vec3 x, Vec3& x_pred, Vec3 gravit
   x_pred = clamp_to_container(x + dt * v, clamp);
 }
 
+// DFSPH's position update, x* = x + dt v ([BK17] Algorithm 1), with the same container clamp; a
+// particle the clamp held back keeps the velocity it actually moved with, so that it does not
+// press on into the wall step after step. (Only there: (x* - x) / dt everywhere would add the
+// float rounding of x to every velocity.)
+DFPBF_HD inline void advect_position(Vec3& v, Vec3 x, Vec3& x_pred, float dt, const ContainerClamp& clamp) {
+  const Vec3 free = x + dt * v;
+  const Vec3 held = clamp_to_container(free, clamp);
+  if (held.x != free.x || held.y != free.y || held.z != free.z) v = (1.0f / dt) * (held - x);
+  x_pred = held;
+}
+
 DFPBF_HD inline Vec3 velocity_from_positions(Vec3 x_old, Vec3 x_new, float inv_dt) {
   return inv_dt * (x_new - x_old);
 }

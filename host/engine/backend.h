@@ -89,6 +89,9 @@ struct DensityIterationResult {
   double max_density;  // max rho_i / rho0
 };
 
+// DFSPH's two solvers ([BK17] Algorithms 2 and 3).
+enum class DfsphSolver { divergence, density };
+
 // A whole solve: how many iterations ran and the last one's measurements.
 struct SolveResult {
   int iterations = 0;
@@ -177,6 +180,32 @@ class Backend {
       r.error = velocity_iteration(dt, omega);
       ++r.iterations;
     } while (keep_iterating(rule, r.error, r.iterations));
+    return r;
+  }
+  // DFSPH ([BK17], methods/dfsph_method.cpp, docs/physics.md "DFSPH"). Its solvers change v at
+  // the step's positions x* (= x, with the neighbour sets built there) and keep their summed
+  // multipliers from step to step for the warm start.
+  // rho_i / rho0 and the factor alpha_i ([BK17] eq. 11, the engine's eq. 11 with epsilon) at x*.
+  virtual void compute_density_and_alpha(float epsilon) = 0;
+  // v += dt g, and x* = x + dt v (kept inside the container: advect_position()).
+  virtual void accelerate(float dt) = 0;
+  virtual void advect(float dt) = 0;
+  // The warm start of one solver: the share `carry` of its last summed multipliers where it acts
+  // now, applied as an iteration's correction is (times 1 + omega), the new sum starting there.
+  virtual void dfsph_start(DfsphSolver which, float dt, float carry, float omega) = 0;
+  // One iteration of Algorithm 3 (density: returns the mean predicted compression and the
+  // largest rho* / rho0) or of Algorithm 2 (divergence: dt times the mean of max(C^v, 0), as
+  // err^v; max_density 1); then its correction, v += (1 + omega) (1 / dt or 1) dv.
+  virtual DensityIterationResult dfsph_iteration(DfsphSolver which, float dt, float omega) = 0;
+  virtual SolveResult dfsph_solve(DfsphSolver which, float dt, float omega, const StopRule& rule) {
+    SolveResult r;
+    DensityIterationResult d{0.0, 1.0};
+    do {
+      d = dfsph_iteration(which, dt, omega);
+      ++r.iterations;
+    } while (keep_iterating(rule, d.error, r.iterations, d.max_density - 1.0));
+    r.error = d.error;
+    r.max_density = d.max_density;
     return r;
   }
   // Where config.collect_body_forces: adds this (sub-)step's impulse of the fluid on each body

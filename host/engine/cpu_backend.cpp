@@ -1,5 +1,6 @@
 #include "engine/cpu_backend.h"
 
+#include "cuda/phases/dfsph_phases.cuh"
 #include "cuda/phases/grid_phases.cuh"
 #include "cuda/phases/neighbour_row_phases.cuh"
 #include "cuda/phases/particle_update_phases.cuh"
@@ -82,6 +83,8 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   for (auto* a : {&x_, &xp_, &v_}) reorder(*a, scratch_vec_);
   reorder(id_, scratch_id_);
   if (!multiplier_sum_.empty()) reorder(multiplier_sum_, scratch_float_);
+  for (std::vector<float>& sum : dfsph_sum_)
+    if (!sum.empty()) reorder(sum, scratch_float_);
 
   const uint32_t n = fluid_count();
   const GridView fluid{config_.grid, xp_.data(), fluid_grid_.cell_start().data()};
@@ -174,6 +177,51 @@ double CpuBackend::velocity_iteration(float dt, float omega) {
   float* sums = velocity_lambda_sum_.empty() ? nullptr : velocity_lambda_sum_.data();
   parallel_for(n, AddScaledPhase{v_.data(), delta_.data(), 1.0f + omega, lambda_.data(), sums});
   return n > 0 ? static_cast<double>(dt) * s.sum / static_cast<double>(n) : 0.0;
+}
+
+void CpuBackend::compute_density_and_alpha(float epsilon) {
+  parallel_for_lanes(fluid_count(), DfsphFactorPhase{neighbourhood(), epsilon, density_.data(), alpha_.data()});
+}
+
+void CpuBackend::accelerate(float dt) {
+  parallel_for(fluid_count(), AcceleratePhase{v_.data(), config_.gravity, dt});
+}
+
+void CpuBackend::advect(float dt) {
+  parallel_for(fluid_count(), AdvectPhase{v_.data(), x_.data(), xp_.data(), dt, config_.clamp});
+}
+
+void CpuBackend::dfsph_start(DfsphSolver which, float dt, float carry, float omega) {
+  const uint32_t n = fluid_count();
+  std::vector<float>& sum = dfsph_sum_[static_cast<int>(which)];
+  if (sum.size() != n) sum.assign(n, 0.0f);
+  const Neighbourhood nb = neighbourhood();
+  const float* density = which == DfsphSolver::density ? density_.data() : nullptr;
+  parallel_for_lanes(n, DfsphWarmStartPhase{nb, v_.data(), density, dt, carry, sum.data(), lambda_.data()});
+  parallel_for_lanes(n, CorrectionPhase{nb, lambda_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, delta_.data()});
+  parallel_for(n, AddScaledPhase{v_.data(), delta_.data(), dfsph_velocity_scale(which == DfsphSolver::density, dt, omega), nullptr, nullptr});
+}
+
+// Jacobi like the position-based solvers: every lambda from the same velocities, then every
+// correction.
+DensityIterationResult CpuBackend::dfsph_iteration(DfsphSolver which, float dt, float omega) {
+  const uint32_t n = fluid_count();
+  std::vector<float>& sum = dfsph_sum_[static_cast<int>(which)];
+  if (sum.size() != n) sum.assign(n, 0.0f);
+  const Neighbourhood nb = neighbourhood();
+  DensityIterationResult r{0.0, 1.0};
+  if (which == DfsphSolver::density) {
+    const SumMax s = parallel_reduce_lanes(
+        n, DfsphDensityPhase{nb, v_.data(), density_.data(), alpha_.data(), dt, lambda_.data(), sum.data()});
+    r = DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
+  } else {
+    const SumMax s =
+        parallel_reduce_lanes(n, DfsphDivergencePhase{nb, v_.data(), alpha_.data(), lambda_.data(), sum.data()});
+    r.error = n > 0 ? static_cast<double>(dt) * s.sum / static_cast<double>(n) : 0.0;
+  }
+  parallel_for_lanes(n, CorrectionPhase{nb, lambda_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, delta_.data()});
+  parallel_for(n, AddScaledPhase{v_.data(), delta_.data(), dfsph_velocity_scale(which == DfsphSolver::density, dt, omega), nullptr, nullptr});
+  return r;
 }
 
 void CpuBackend::set_body_poses(const std::vector<BodyPose>& poses) { boundary_ = posed_boundary(config_, rest_, poses); }

@@ -32,6 +32,11 @@ class CpuBackend final : public Backend {
   void apply_viscosity(float dt, float nu) override;
   void apply_wind(const WindStep& wind) override;
   double velocity_iteration(float dt, float omega) override;
+  void compute_density_and_alpha(float epsilon) override;
+  void accelerate(float dt) override;
+  void advect(float dt) override;
+  void dfsph_start(DfsphSolver which, float dt, float carry, float omega) override;
+  DensityIterationResult dfsph_iteration(DfsphSolver which, float dt, float omega) override;
   void accumulate_body_impulses(float dt) override;
   std::vector<BodyImpulse> take_body_impulses() override;
   void set_boundary(const BoundarySet& boundary) override {
@@ -96,6 +101,9 @@ class CpuBackend final : public Backend {
   // Forces on bodies (config.collect_body_forces): the multipliers as applied, summed over the
   // sub-step, and the impulses since the last take.
   std::vector<float> lambda_sum_, velocity_lambda_sum_;
+  // DFSPH's summed multipliers of each solver, kept for the next step's warm start (they follow
+  // the grid sort); empty until a DFSPH solve first runs.
+  std::array<std::vector<float>, 2> dfsph_sum_;
   // The body clamp's pushes of this sub-step and their bodies (forces collected only); emptied
   // when accumulate_body_impulses() has taken them.
   std::vector<Vec3> push_;

@@ -3,6 +3,7 @@
 #include "engine/method_registry.h"
 
 #include "engine/methods/dfpbf_method.h"
+#include "engine/methods/dfsph_method.h"
 #include "engine/methods/pbf_method.h"
 
 #include <stdexcept>
@@ -32,19 +33,25 @@ std::vector<std::string> MethodRegistry::names() const {
 // finite for a particle that had few neighbours then; PBF recomputes it every iteration and
 // takes SPlisHSPlasH's 1e-6; the equality form also pulls under-dense surface particles inward
 // and needs Macklin & Mueller's constraint-force mixing (docs/physics.md). omega: the "r"
-// methods are the relaxed ones (paper Table 2, eq. 13 and 21), 0.1 the paper's value.
+// methods are the relaxed ones (paper Table 2, eq. 13 and 21), 0.1 the paper's value. DFSPH
+// computes its factor once a step as DFPBF does, so it takes DFPBF's epsilon (SPlisHSPlasH
+// instead zeroes the factor of a particle whose denominator is below 1e-5).
 const MethodRegistry& builtin_methods() {
   static const MethodRegistry registry = [] {
     MethodRegistry r;
     r.add({"pbf", "PBF as the field runs it: C clamped at zero, alpha every iteration, no velocity solver",
-           {0.0, 1e-6}, false, make_pbf_method});
-    r.add({"rpbf", "PBF with the relaxation of eq. (13)", {0.1, 1e-6}, false, make_pbf_method});
+           {0.0, 1e-6}, false, true, make_pbf_method});
+    r.add({"rpbf", "PBF with the relaxation of eq. (13)", {0.1, 1e-6}, false, true, make_pbf_method});
     r.add({"dfpbf", "the paper's DFPBF: inequality density constraint, alpha once a step, velocity solver",
-           {0.0, 0.01}, true, make_dfpbf_method});
+           {0.0, 0.01}, true, true, make_dfpbf_method});
     r.add({"rdfpbf", "DFPBF with the relaxation of eq. (13) and (21) (the paper's rDFPBF)", {0.1, 0.01}, true,
-           make_dfpbf_method});
+           true, make_dfpbf_method});
     r.add({"pbf_equality", "Macklin & Mueller 2013: the equality density constraint, alpha every iteration",
-           {0.0, 0.5}, false, make_pbf_equality_method});
+           {0.0, 0.5}, false, true, make_pbf_equality_method});
+    r.add({"dfsph",
+           "Bender & Koschier's DFSPH: divergence and constant-density solvers on the velocities, warm started; "
+           "no rigid bodies",
+           {0.0, 0.01}, true, false, make_dfsph_method});
     return r;
   }();
   return registry;

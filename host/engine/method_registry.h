@@ -26,6 +26,9 @@ struct MethodEntry {
   std::string summary;  // one line: what it is and which solvers it runs
   MethodDefaults defaults;
   bool velocity_solver;  // runs a velocity (divergence) solver, so solver.*velocity* keys matter
+  // Couples rigid bodies (the body clamp and the bodies' forces are written for the
+  // position-based step); the loader refuses a scene with bodies for a method without.
+  bool rigid_bodies;
   MethodFactory make;
 };
 
@@ -41,7 +44,7 @@ class MethodRegistry {
   std::vector<MethodEntry> entries_;
 };
 
-// PBF, RPBF, pbf_equality, DFPBF and rDFPBF (method_registry.cpp).
+// PBF, RPBF, DFPBF, rDFPBF, pbf_equality and DFSPH (method_registry.cpp).
 const MethodRegistry& builtin_methods();
 
 }  // namespace dfpbf

@@ -11,6 +11,7 @@ const ReferenceMethod kMethods[] = {
     {"dfpbf", false, false, true},
     {"rdfpbf", false, false, true},
     {"pbf_equality", true, true, false},
+    {"dfsph", false, false, true, true},
 };
 }  // namespace
 

@@ -13,6 +13,7 @@ struct ReferenceMethod {
   bool equality;          // pbf_equality: C_i corrected on both sides of zero
   bool alpha_every_iteration;  // the PBF family, with s_corr where the scene asks for it
   bool velocity_solver;   // DFPBF and rDFPBF run Algorithm A2
+  bool dfsph = false;     // Bender & Koschier's step instead (reference_dfsph.cpp)
 };
 
 // Throws std::invalid_argument naming the method when the reference has no counterpart.

@@ -8,6 +8,7 @@
 //   reference_density.cpp     the density solver (steps 3-4)
 //   reference_velocity.cpp    velocities, viscosity, wind and the velocity solver (steps 5-8)
 //   reference_methods.cpp     which of them each method runs
+//   reference_dfsph.cpp       DFSPH's step
 //   reference_rigid_bodies.cpp  the rigid bodies' motion and contacts
 // and this file, the step driver (Algorithm A4) with its checks.
 #include "reference/reference_methods.h"
@@ -109,6 +110,14 @@ void ReferenceSolver::move_bodies(double dt) {
 
 // Steps 1-9 once, with dt_.
 void ReferenceSolver::substep(long step_number, const PulseCounter::Blow& blow, ReferenceStepReport& report) {
+  if (reference_method(scene_.solver.method).dfsph) {
+    dfsph_substep(report, blow);
+    x_ = xp_;
+    check_state(step_number);
+    report.velocity_max = largest_speed(v_);
+    time_ += dt_;
+    return;
+  }
   predict();
 
   // 2-3. Neighbour sets at x*, alpha at x*.

@@ -145,6 +145,13 @@ class ReferenceSolver {
   void solve_density(ReferenceStepReport& report);          // step 4's loop
   void solve_velocity(ReferenceStepReport& report);         // step 8's loop
   void check_state(long step_number) const;                 // the checks after step 9
+  // DFSPH (reference_dfsph.cpp): one sub-step, and its parts.
+  void dfsph_substep(ReferenceStepReport& report, const PulseCounter::Blow& blow);
+  double dfsph_density_rate(std::size_t i) const;
+  double dfsph_source(bool density, std::size_t i) const;
+  void dfsph_warm_start(bool density, double share);
+  double dfsph_iteration(bool density, double& largest);
+  void dfsph_correct_velocities(const std::vector<double>& lambda, bool density);
 
   double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
   double lattice_alpha_magnitude_ = 0.0;  // 1 / (D0 + eps): the lambda unit of s_corr
@@ -162,6 +169,8 @@ class ReferenceSolver {
   ReferenceRigidBodies rigid_;
   std::vector<double> vb_, rho_, alpha_, lambda_, cv_;
   std::vector<double> carried_, multiplier_sum_;  // the warm start's, by particle
+  std::vector<double> dfsph_sum_[2];              // DFSPH's summed multipliers: divergence, density
+  double dfsph_last_dt_ = 0.0;
   std::vector<std::vector<int>> nf_, nb_;
   PulseCounter wind_pulses_;
 };

@@ -197,7 +197,8 @@ void declare_solver_method(Declare<SolverSettings>& d) {
            "C = max(ρ/ρ0 − 1, 0), its gradient denominator recomputed every iteration, no velocity solver. `rpbf`: "
            "the same with relaxation (paper Table 2). `dfpbf`: the paper's inequality constraints, α once a step, "
            "and the divergence-free velocity solver. `rdfpbf`: `dfpbf` with relaxation. `pbf_equality`: Macklin & "
-           "Müller 2013's equality constraint, which does not reach η on the dam breaks");
+           "Müller 2013's equality constraint, which does not reach η on the dam breaks. `dfsph`: Bender & Koschier's "
+           "DFSPH (divergence and constant-density solvers on the velocities, each warm started; no rigid bodies)");
   method_default(d, "omega", &SolverSettings::omega, &MethodDefaults::omega, "a number >= 0 or \"default\"",
                  "ω, the relaxation factor of eq. (13) and (21): every correction is applied as (1 + ω) Δ. "
                  "`\"default\"`, resolved after the [overrides](#overrides): `--set solver.method=dfpbf` on a "

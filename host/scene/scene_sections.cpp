@@ -4,6 +4,7 @@
 // as an empty one, so that its keys take their defaults, the method's omega included.
 #include "scene/scene_reader.h"
 
+#include "engine/method_registry.h"
 #include "scene/mesh.h"
 #include "scene/mesh_properties.h"
 #include "scene/precision_bounds.h"
@@ -235,6 +236,17 @@ void refuse_unknown_keys(Reader& rd, const json& root) {
 // (scene/precision_bounds.h), a time step and a step count that can end (scene/time_bounds.h),
 // and particles, grid cells and memory this engine and this machine can hold (scene/scene_size.h).
 void check_bounds(Reader& rd, const Scene& scene) {
+  // A method that couples no rigid bodies (its registry entry says) refuses a scene with bodies
+  // rather than letting the fluid run through them.
+  const MethodEntry* method = builtin_methods().find(scene.solver.method);
+  if (method && !method->rigid_bodies && !scene.bodies.empty()) {
+    std::string others;
+    for (const MethodEntry& m : builtin_methods().entries())
+      if (m.rigid_bodies) others += (others.empty() ? "" : ", ") + m.name;
+    rd.fail_text("solver.method", "method " + method->name + " couples no rigid bodies, and the scene has " +
+                                      std::to_string(scene.bodies.size()) + " in 'bodies'; run it with one of " +
+                                      others + ", or without the bodies");
+  }
   for (const SceneProblem& p : precision_problems(scene)) rd.fail_text(p.key, p.text);
   for (const SceneProblem& p : time_bound_problems(scene)) rd.fail_text(p.key, p.text);
   if (auto p = size_problem(scene, estimate_scene_size(scene), machine_size_limits())) rd.fail_text(p->key, p->text);

@@ -1,0 +1,122 @@
+// DFSPH's own phases (cuda/physics/dfsph_solver.cuh): the density and factor at the step's
+// positions, the warm start, and one density-solver measurement. The rest of DFSPH runs phases
+// the position-based methods have too (CorrectionPhase, AddScaledPhase).
+// Lane phases as in neighbour_row_phases.cuh.
+#pragma once
+
+#include "cuda/core/host_device.cuh"
+#include "cuda/core/vec3.cuh"
+#include "cuda/physics/container_clamp.cuh"
+#include "cuda/physics/density_constraint.cuh"
+#include "cuda/physics/dfsph_solver.cuh"
+#include "cuda/physics/divergence_constraint.cuh"
+#include "cuda/physics/neighbourhood.cuh"
+#include "cuda/physics/time_integration.cuh"
+#include "cuda/phases/phase_value.cuh"
+
+#include <cstdint>
+
+namespace dfpbf {
+
+// [BK17] Algorithm 1 after the neighbour search: rho_i / rho0 and the factor of eq. (11).
+struct DfsphFactorPhase {
+  Neighbourhood nb;
+  float epsilon;
+  float* density;
+  float* alpha;
+  template <class Lanes>
+  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+    const float rho = density_ratio(i, nb, lanes);
+    const float a = alpha_factor(i, nb, epsilon, lanes);
+    if (!writes) return;
+    density[i] = rho;
+    alpha[i] = a;
+  }
+};
+
+// The start of a solve: the warm start's multiplier into lambda (its correction is applied next,
+// as an iteration's would be), and the solve's sum starts from it. `density` set: the density
+// solver (a particle is carried where it is predicted compressed); null: the divergence solver
+// (where its density grows).
+struct DfsphWarmStartPhase {
+  Neighbourhood nb;
+  const Vec3* v;
+  const float* density;
+  float dt;
+  float carry;  // kDfsphWarmStart, times (dt / last dt)^2 for the density solver's sums
+  float* sum;
+  float* lambda;
+  template <class Lanes>
+  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+    const float div = velocity_divergence(i, nb, v, lanes);
+    if (!writes) return;
+    const bool acts = density ? dfsph_compression(density[i], div, dt) > 0.0f : dfsph_growth(div) > 0.0f;
+    const float l = dfsph_warm_multiplier(acts, sum[i], carry);
+    lambda[i] = l;
+    sum[i] = l;
+  }
+};
+
+// [BK17] Algorithm 3 lines 4-6, one measurement: the predicted compression from the current
+// velocities, lambda_i = s_i alpha_i, added to the solve's sum. Returns s_i for the mean and
+// rho*_i / rho0 for the largest.
+struct DfsphDensityPhase {
+  Neighbourhood nb;
+  const Vec3* v;
+  const float* density;
+  const float* alpha;
+  float dt;
+  float* lambda;
+  float* sum;
+  template <class Lanes>
+  DFPBF_HD PhaseValue operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+    const float div = velocity_divergence(i, nb, v, lanes);
+    if (!writes) return kNoValue;
+    const float s = dfsph_compression(density[i], div, dt);
+    const float l = s * alpha[i];
+    lambda[i] = l;
+    sum[i] += l;
+    return PhaseValue{s, density[i] + dt * div};
+  }
+};
+
+// [BK17] Algorithm 2 lines 4-6, one measurement: the density change rate C^v_i (eq. 14 of our
+// paper), lambda^v_i = max(C^v_i, 0) alpha_i, added to the solve's sum. Returns max(C^v_i, 0).
+struct DfsphDivergencePhase {
+  Neighbourhood nb;
+  const Vec3* v;
+  const float* alpha;
+  float* lambda;
+  float* sum;
+  template <class Lanes>
+  DFPBF_HD PhaseValue operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+    const float div = velocity_divergence(i, nb, v, lanes);
+    if (!writes) return kNoValue;
+    const float g = dfsph_growth(div);
+    const float l = g * alpha[i];
+    lambda[i] = l;
+    sum[i] += l;
+    return PhaseValue{g, 0.0};
+  }
+};
+
+// [BK17] Algorithm 1, the non-pressure forces: v += dt g (the viscosity and the wind have their
+// own phases).
+struct AcceleratePhase {
+  Vec3* v;
+  Vec3 gravity;
+  float dt;
+  DFPBF_HD void operator()(uint32_t i) const { v[i] += dt * gravity; }
+};
+
+// [BK17] Algorithm 1, x* = x + dt v (advect_position()).
+struct AdvectPhase {
+  Vec3* v;
+  const Vec3* x;
+  Vec3* xp;
+  float dt;
+  ContainerClamp clamp;
+  DFPBF_HD void operator()(uint32_t i) const { advect_position(v[i], x[i], xp[i], dt, clamp); }
+};
+
+}  // namespace dfpbf
