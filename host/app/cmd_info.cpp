@@ -1,5 +1,6 @@
 // dfpbf info: what this build can do and what it finds on this machine.
 #include "app/commands.h"
+#include "engine/method_registry.h"
 #include "engine/cuda_tuning.h"
 #include "engine/device_query.h"
 
@@ -36,7 +37,9 @@ int info_command() {
       std::printf("        %s\n", e.what());
     }
   }
-  std::printf("methods: pbf, rpbf, dfpbf, rdfpbf, pbf_equality\n");
+  std::string methods;
+  for (const std::string& m : builtin_methods().names()) methods += (methods.empty() ? "" : ", ") + m;
+  std::printf("methods: %s\n", methods.c_str());
 #if defined(DFPBF_HAVE_RENDER)
   try {
     // The device the CUDA backend would take (--backend auto picks device 0 when there is one).
