@@ -25,3 +25,13 @@ add_test(NAME CodeRulesSelfTest COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/chec
 add_test(NAME PlotBodiesScript
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bodies_test.py ${PROJECT_SOURCE_DIR}/tools/plot-bodies.py)
 set_tests_properties(PlotBodiesScript PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# tools/reproduce.py, the paper's tables and figures in one command (issue 18): its smallest case
+# (a few steps of every part, coarse particles) into a temporary folder, then
+# tools/check-reproduction.py: the CSVs and plots are there, every table number is finite and
+# plausible (iterations between 1 and the cap, densities within 10 % of rest), and the checker
+# refuses a spoiled copy. 35 s on 2 idle cores, 2.5 min beside another test run. Skipped (77)
+# without numpy and matplotlib.
+add_test(NAME ReproductionQuickSmallest
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check-reproduction.py --run-smallest --bin $<TARGET_FILE:dfpbf>)
+set_tests_properties(ReproductionQuickSmallest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

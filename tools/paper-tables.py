@@ -14,18 +14,12 @@ import csv
 import os
 import sys
 
-PAPER_TABLE1 = {  # method: (density, velocity, total) at 0.01 %, and at 0.001 % (the paper's totals)
-    "pbf": ((9.7, 0.0, 9.7), (15.8, 0.0, 15.8)),
-    "dfpbf": ((9.4, 1.3, 10.7), (15.4, 1.3, 16.7)),
-    "rdfpbf": ((6.9, 1.5, 8.5), (10.6, 1.5, 12.1)),
-}
-PAPER_TABLE2 = {  # scene: (PBF, RPBF, rDFPBF) ms on the paper's CPU
-    "19k": (213.24, 150.41, 141.39),
-    "35k": (594.73, 401.90, 363.10),
-    "58k": (1760.28, 1040.89, 899.35),
-    "73k": (3074.52, 1716.63, 1444.79),
-}
-PAPER_COUNTS = {"19k": "19.3k", "35k": "34.8k", "58k": "58.0k", "73k": "73.4k"}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from reproduction import paper  # noqa: E402  (the paper's numbers, shared with tools/reproduce.py)
+
+PAPER_TABLE1 = paper.TABLE1  # method: (density, velocity, total) at 0.01 %, and at 0.001 %
+PAPER_TABLE2 = paper.TABLE2  # scene: (PBF, RPBF, rDFPBF) ms on the paper's CPU
+PAPER_COUNTS = paper.TABLE2_COUNTS
 
 
 def read_run(path):
