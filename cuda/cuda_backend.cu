@@ -10,6 +10,7 @@
 #include "cuda/body_impulse_sum.cuh"
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/device_buffer.cuh"
+#include "cuda/core/device_transfer.cuh"
 #include "cuda/counting_sort_grid.cuh"
 #include "cuda/device_solver.cuh"
 #include "cuda/dfsph_device.cuh"
@@ -77,12 +78,12 @@ class CudaBackend final : public Backend {
   uint32_t boundary_count() const override { return static_cast<uint32_t>(bx_.size()); }
 
   void set_boundary(const BoundarySet& b) override {
-    upload(bx_, b.x);
-    upload(bv_, b.v);
-    upload(bvol_, b.volume);
-    upload(bbody_, b.body);
-    upload(bsurface_, b.to_surface);
-    upload(boundary_cell_start_, b.cell_start);
+    upload(bx_, b.x, stream_);
+    upload(bv_, b.v, stream_);
+    upload(bvol_, b.volume, stream_);
+    upload(bbody_, b.body, stream_);
+    upload(bsurface_, b.to_surface, stream_);
+    upload(boundary_cell_start_, b.cell_start, stream_);
     boundary_moving_ = b.moving;
     body_count_ = b.body_count;
     impulse_sum_.reset(body_count_, stream_);
@@ -145,6 +146,8 @@ class CudaBackend final : public Backend {
   }
 
   void start_density_solve(float omega) override {
+    chebyshev_k_ = 0;
+    chebyshev_weight_ = 1.0f;
     if (n_ == 0 || config_.warm_start <= 0.0f) return;
     launch_.each(n_, CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start}, "carry");
     // The carried multipliers' correction, as one more Jacobi iteration would apply it.
@@ -162,11 +165,22 @@ class CudaBackend final : public Backend {
     const DensityLambdaPhase lambda{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(),
                                     lambda_.data(), density_.data(),
                                     config_.warm_start > 0.0f ? carried_.data() : nullptr, multiplier_sum_.data()};
+    // Chebyshev's weights follow the iterations as they are enqueued; those past the stop are not run.
+    const bool chebyshev = config_.chebyshev_rho > 0.0f;
+    if (chebyshev) chebyshev_start_.grow(n_), chebyshev_before_last_.grow(n_);
+    std::vector<float> weights;
     const DeviceSolveResult r = solver_->solve(rule, density_hint_, [&](int k) {
       launch_.each_lanes(n_, lambda, "density_lambda", partial_.data(), solver_->gate(k));
       solver_->decide(partial_.data(), launch_.lane_blocks(n_), total_.data(), rule, 1.0, k, n_);
+      if (chebyshev) launch_.each(n_, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()}, "keep", solver_->gate(k));
       correct_positions(lambda_.data(), p.scorr, p.omega, solver_->gate(k));
+      if (!chebyshev) return;
+      weights.push_back(chebyshev_weight(chebyshev_k_ + k, config_.chebyshev_delay, config_.chebyshev_rho,
+                                         weights.empty() ? chebyshev_weight_ : weights.back()));
+      launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
+                                      weights.back(), config_.clamp}, "chebyshev", solver_->gate(k));
     });
+    if (chebyshev) chebyshev_weight_ = weights[r.iterations - 1], chebyshev_k_ += r.iterations;
     return SolveResult{r.iterations, r.error, r.max};
   }
 
@@ -208,13 +222,10 @@ class CudaBackend final : public Backend {
   void compute_density_and_alpha(float epsilon) override {
     launch_.each_lanes(n_, DfsphFactorPhase{neighbourhood(), epsilon, density_.data(), alpha_.data()}, "dfsph_factor");
   }
-  void accelerate(float dt) override {
-    launch_.each(n_, AcceleratePhase{v_.data(), config_.gravity, dt}, "accelerate");
-  }
+  void accelerate(float dt) override { launch_.each(n_, AcceleratePhase{v_.data(), config_.gravity, dt}, "accelerate"); }
   void advect(float dt) override {
     launch_.each(n_, AdvectPhase{v_.data(), x_.data(), xp_.data(), dt, config_.clamp}, "advect");
   }
-
   void dfsph_start(DfsphSolver which, float dt, float carry, float omega) override {
     dfsph_.start(dfsph_arrays(), which == DfsphSolver::density, dt, carry, omega, launch_, stream_);
   }
@@ -293,18 +304,18 @@ class CudaBackend final : public Backend {
   std::array<double, kPhaseCount> take_phase_times() override;
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override {
-    copy_back(x_, n_, x);
-    copy_back(v_, n_, v);
-    copy_back(id_, n_, id);
+    copy_back(x_, n_, x, stream_);
+    copy_back(v_, n_, v, stream_);
+    copy_back(id_, n_, id, stream_);
   }
-  void download_densities(std::vector<float>& rho) override { copy_back(density_, n_, rho); }
+  void download_densities(std::vector<float>& rho) override { copy_back(density_, n_, rho, stream_); }
   void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                 std::vector<uint32_t>& boundary_offsets,
                                 std::vector<uint32_t>& boundary_indices) override {
-    copy_back(fluid_offsets_, n_ + 1, fluid_offsets);
-    copy_back(boundary_offsets_, n_ + 1, boundary_offsets);
-    copy_back(fluid_indices_, fluid_offsets.empty() ? 0 : fluid_offsets.back(), fluid_indices);
-    copy_back(boundary_indices_, boundary_offsets.empty() ? 0 : boundary_offsets.back(), boundary_indices);
+    copy_back(fluid_offsets_, n_ + 1, fluid_offsets, stream_);
+    copy_back(boundary_offsets_, n_ + 1, boundary_offsets, stream_);
+    copy_back(fluid_indices_, fluid_offsets.empty() ? 0 : fluid_offsets.back(), fluid_indices, stream_);
+    copy_back(boundary_indices_, boundary_offsets.empty() ? 0 : boundary_offsets.back(), boundary_indices, stream_);
   }
 
   double time_bare_neighbour_pass(int repeats) override;
@@ -336,20 +347,6 @@ class CudaBackend final : public Backend {
   DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_, &bsurface_}; }
   void allocate_fluid(const FluidState& fluid);
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions);
-
-  template <class T>
-  void upload(DeviceBuffer<T>& dst, const std::vector<T>& src) {
-    dst.resize(src.size());
-    if (!src.empty())
-      DFPBF_CUDA_CHECK(cudaMemcpyAsync(dst.data(), src.data(), src.size() * sizeof(T), cudaMemcpyHostToDevice, stream_));
-    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
-  }
-  template <class T>
-  void copy_back(const DeviceBuffer<T>& src, std::size_t n, std::vector<T>& dst) {
-    dst.resize(n);
-    if (n > 0) DFPBF_CUDA_CHECK(cudaMemcpyAsync(dst.data(), src.data(), n * sizeof(T), cudaMemcpyDeviceToHost, stream_));
-    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
-  }
 
   // a follows the grid sort, through `scratch` (same element type, free at this point).
   template <class T>
@@ -431,6 +428,9 @@ class CudaBackend final : public Backend {
   DeviceBuffer<float> carried_, multiplier_sum_;          // the warm start's (cpu_backend.h)
   DeviceBuffer<float> lambda_sum_, velocity_lambda_sum_;  // forces on bodies (cpu_backend.h)
   DfsphDevice dfsph_;                                     // DFSPH's solvers and warm-start sums
+  DeviceBuffer<Vec3> chebyshev_start_, chebyshev_before_last_;  // Chebyshev acceleration (cpu_backend.h)
+  int chebyshev_k_ = 0;
+  float chebyshev_weight_ = 1.0f;
   // The boundary (backend.h, BoundarySet).
   DeviceBuffer<Vec3> bx_, bv_, bsurface_;
   DeviceBuffer<float> bvol_;
@@ -467,23 +467,23 @@ void CudaBackend::check_fits(std::size_t boundary_particles) const {
 }
 
 void CudaBackend::allocate_fluid(const FluidState& fluid) {
-  upload(x_, fluid.x);
-  upload(v_, fluid.v.size() == fluid.x.size() ? fluid.v : std::vector<Vec3>(n_, Vec3{0, 0, 0}));
-  upload(xp_, fluid.x);
+  upload(x_, fluid.x, stream_);
+  upload(v_, fluid.v.size() == fluid.x.size() ? fluid.v : std::vector<Vec3>(n_, Vec3{0, 0, 0}), stream_);
+  upload(xp_, fluid.x, stream_);
   std::vector<uint32_t> id(n_);
   for (uint32_t i = 0; i < n_; ++i) id[i] = i;
-  upload(id_, id);
+  upload(id_, id, stream_);
   delta_.resize(n_);
   for (auto* b : {&alpha_, &lambda_, &divergence_}) b->resize(n_);
   // The warm start's two floats a particle only where it is on (8 bytes and their traffic in
   // every density iteration otherwise); the same for the forces on bodies.
   if (config_.warm_start > 0.0f) {
     carried_.resize(n_);
-    upload(multiplier_sum_, std::vector<float>(n_, 0.0f));
+    upload(multiplier_sum_, std::vector<float>(n_, 0.0f), stream_);
   }
   if (config_.collect_body_forces) {
-    upload(lambda_sum_, std::vector<float>(n_, 0.0f));
-    upload(velocity_lambda_sum_, std::vector<float>(n_, 0.0f));
+    upload(lambda_sum_, std::vector<float>(n_, 0.0f), stream_);
+    upload(velocity_lambda_sum_, std::vector<float>(n_, 0.0f), stream_);
     impulse_.resize(n_);
     moment_.resize(n_);
   }
@@ -495,7 +495,7 @@ void CudaBackend::allocate_fluid(const FluidState& fluid) {
   fault_.resize(1);
   bound_.resize(2);
   reset_bound_counters();
-  upload(density_, std::vector<float>(n_, 1.0f));
+  upload(density_, std::vector<float>(n_, 1.0f), stream_);
 }
 
 ParticleFault CudaBackend::describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions) {

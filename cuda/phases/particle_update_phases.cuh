@@ -6,6 +6,7 @@
 #include "cuda/core/atomic_index.cuh"
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
+#include "cuda/physics/chebyshev.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/correction_bound.cuh"
 #include "cuda/physics/time_integration.cuh"
@@ -100,6 +101,28 @@ struct AddScaledPhase {
     target[i] += scale * delta[i];
     if (lambda_sum) lambda_sum[i] += scale * lambda[i];
   }
+};
+
+// Chebyshev acceleration (chebyshev.cuh), after an iteration's ApplyCorrectionPhase: x* from
+// its update and the positions of the iteration before last; `before_last` then takes the
+// positions this iteration started from (`start`), for the next.
+struct ChebyshevPhase {
+  Vec3* xp;
+  Vec3* before_last;
+  const Vec3* start;
+  float weight;
+  ContainerClamp clamp;
+  DFPBF_HD void operator()(uint32_t i) const {
+    xp[i] = chebyshev_position(xp[i], before_last[i], weight, clamp);
+    before_last[i] = start[i];
+  }
+};
+
+// dst = src, one particle a thread (the positions an iteration starts from, for ChebyshevPhase).
+struct CopyPositionsPhase {
+  const Vec3* src;
+  Vec3* dst;
+  DFPBF_HD void operator()(uint32_t i) const { dst[i] = src[i]; }
 };
 
 // A4 line 10, the wind (Algorithm A3) at x*, with the densities of the last density iteration.

@@ -34,6 +34,9 @@ struct EngineConfig {
   ContainerClamp clamp;     // collision response with the container walls (prediction included)
   float max_correction;     // the density solver's trust region, m (correction_bound.cuh); 0: none
   float warm_start;         // theta: share of the last step's density multipliers carried over
+  // Chebyshev acceleration of the density solver (chebyshev.cuh): rho of Wang's weights, 0 off.
+  float chebyshev_rho = 0.0f;
+  int chebyshev_delay = 2;
   // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
   // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
   bool collect_body_forces = false;
@@ -145,7 +148,8 @@ class Backend {
   // and, when theta > 0, apply their correction once (docs/physics.md, warm start). With
   // theta = 0 it only clears the sums, and the solver is the paper's.
   virtual void start_density_solve(float omega) = 0;
-  // Step 4, one iteration (4.1-4.6).
+  // Step 4, one iteration (4.1-4.6), with the Chebyshev extrapolation where config.chebyshev_rho
+  // is set (its weights count the iterations since start_density_solve()).
   virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;
   // Step 4.7, after the density solve: x* moved out of the rigid bodies, x with it so that the
   // velocity of step 5 keeps all but its approach to the face (body_clamp.cuh); does nothing

@@ -113,6 +113,8 @@ void CpuBackend::compute_alpha(float epsilon) {
 }
 
 void CpuBackend::start_density_solve(float omega) {
+  chebyshev_k_ = 0;
+  chebyshev_weight_ = 1.0f;
   if (config_.warm_start <= 0.0f) return;
   parallel_for(fluid_count(), CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start});
   // The carried multipliers' correction, as one more Jacobi iteration would apply it.
@@ -136,7 +138,19 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   const SumMax s = parallel_reduce_lanes(
       n, DensityLambdaPhase{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(), lambda_.data(),
                             density_.data(), carried, multiplier_sum_.data()});
+  const bool chebyshev = config_.chebyshev_rho > 0.0f;
+  if (chebyshev) {
+    chebyshev_start_.resize(n);
+    chebyshev_before_last_.resize(n);
+    parallel_for(n, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()});
+  }
   correct_positions(lambda_.data(), p.scorr, p.omega);
+  if (chebyshev) {
+    chebyshev_weight_ =
+        chebyshev_weight(chebyshev_k_++, config_.chebyshev_delay, config_.chebyshev_rho, chebyshev_weight_);
+    parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
+                                   chebyshev_weight_, config_.clamp});
+  }
   return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
 }
 

@@ -104,6 +104,11 @@ class CpuBackend final : public Backend {
   // DFSPH's summed multipliers of each solver, kept for the next step's warm start (they follow
   // the grid sort); empty until a DFSPH solve first runs.
   std::array<std::vector<float>, 2> dfsph_sum_;
+  // Chebyshev acceleration (config.chebyshev_rho > 0): x* of the iteration before last and at the
+  // start of this one, the iteration count of the solve and its last weight.
+  std::vector<Vec3> chebyshev_before_last_, chebyshev_start_;
+  int chebyshev_k_ = 0;
+  float chebyshev_weight_ = 1.0f;
   // The body clamp's pushes of this sub-step and their bodies (forces collected only); emptied
   // when accumulate_body_impulses() has taken them.
   std::vector<Vec3> push_;

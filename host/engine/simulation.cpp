@@ -33,6 +33,10 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
   c.warm_start = static_cast<float>(scene.solver.warm_start);
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
+  if (scene.solver.acceleration == "chebyshev") {
+    c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);
+    c.chebyshev_delay = scene.solver.chebyshev_delay;
+  }
   c.collect_body_forces = scene.has_dynamic_bodies();
   // 0.05 r: body_clamp.cuh says why.
   c.body_clamp_margin = scene.clamp_to_container && !scene.bodies.empty() ? 0.05f * c.particle_radius : 0.0f;

@@ -174,8 +174,21 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   const double largest = sv.max_density_error > 0.0 ? sv.max_density_error : 1e300;
   int k = 0;
   double err = 0.0, rmax = 0.0;
+  // Chebyshev acceleration (docs/physics.md): after iteration k's update, x* = w (x* - x*_{k-1})
+  // + x*_{k-1}, w = 1 for the first `delay` iterations, then 2 / (2 - rho^2), then
+  // 4 / (4 - rho^2 w_last); kept inside the container as every correction is.
+  const bool chebyshev = sv.acceleration == "chebyshev";
+  const double rho2 = sv.chebyshev_rho * sv.chebyshev_rho;
+  double weight = 1.0;
+  std::vector<glm::dvec3> start, before_last;
   do {
+    if (chebyshev) start = xp_;
     err = density_iteration();
+    if (chebyshev) {
+      weight = k < sv.chebyshev_delay ? 1.0 : k == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
+      if (weight != 1.0) extrapolate(before_last, weight);
+      before_last = start;
+    }
     ++k;
     rmax = 0.0;  // rho_ holds this iteration's measurement (4.1)
     for (double rho : rho_) rmax = std::max(rmax, rho);
@@ -185,6 +198,16 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   report.density_error = err;
   report.density_capped = report.density_capped || (k >= sv.max_density_iterations && err > sv.density_error);
   report.density_max = std::max(report.density_max, rmax);
+}
+
+void ReferenceSolver::extrapolate(const std::vector<glm::dvec3>& before_last, double weight) {
+  const double r = scene_.particle_radius;
+  for (std::size_t i = 0; i < xp_.size(); ++i) {
+    glm::dvec3 p = weight * (xp_[i] - before_last[i]) + before_last[i];
+    if (scene_.clamp_to_container)
+      for (int a = 0; a < 3; ++a) p[a] = std::min(std::max(p[a], scene_.container.min[a] + r), scene_.container.max[a] - r);
+    xp_[i] = p;
+  }
 }
 
 // 8. The same loop rule with eta_v, for the methods that run the velocity solver.

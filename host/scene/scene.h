@@ -80,6 +80,12 @@ struct SolverSettings {
   // largest rho_i / rho0 - 1 is above this as well as while the mean is above eta; 0 is the
   // paper's rule alone.
   double max_density_error = 0.03;
+  // Chebyshev semi-iterative acceleration of the density solver's Jacobi iterations (Wang 2015;
+  // docs/physics.md, "Chebyshev acceleration"): "none" is the paper's solver. rho is the
+  // estimate of the Jacobi iteration's spectral radius, delay the plain iterations before it starts.
+  std::string acceleration = "none";
+  double chebyshev_rho = 0.95;
+  int chebyshev_delay = 2;
 };
 
 struct TimeSettings {

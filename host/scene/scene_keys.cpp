@@ -260,6 +260,16 @@ Section<SolverSettings> solver_section() {
            "the density solver also iterates while the largest ρ/ρ0 − 1 is above this "
            "([physics.md, step 4](physics.md#one-step-algorithm-a4)): the mean error of η can hide one particle "
            "several per cent compressed at an impact. 0 is the paper's rule alone");
+  d.choice("acceleration", &SolverSettings::acceleration, {"none", "chebyshev"},
+           "the density solver's iterations: `none`, the paper's relaxed Jacobi; `chebyshev`, the same with "
+           "Wang's (2015) Chebyshev semi-iterative extrapolation, which carries a correction across a tall column in "
+           "fewer iterations ([physics.md](physics.md#chebyshev-acceleration)); the position-based methods without "
+           "dynamic bodies");
+  d.number("chebyshev_rho", &SolverSettings::chebyshev_rho, open_unit,
+           "ρ of the Chebyshev weights, the Jacobi iteration's spectral radius as estimated: higher extrapolates "
+           "further (fewer iterations in tall columns, a larger largest density)");
+  d.integer("chebyshev_delay", &SolverSettings::chebyshev_delay, 1, INT_MAX, "",
+            "plain Jacobi iterations before the Chebyshev weights start (Wang's S)");
   finish(s, SolverSettings{});
   return s;
 }

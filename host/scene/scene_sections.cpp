@@ -247,6 +247,19 @@ void check_bounds(Reader& rd, const Scene& scene) {
                                       std::to_string(scene.bodies.size()) + " in 'bodies'; run it with one of " +
                                       others + ", or without the bodies");
   }
+  // Chebyshev extrapolation moves particles past what the multipliers applied, which the forces on
+  // dynamic bodies are summed from, and DFSPH has solvers of its own.
+  if (scene.solver.acceleration == "chebyshev") {
+    if (scene.solver.method == "dfsph")
+      rd.fail_text("solver.acceleration", "\"chebyshev\" accelerates the position-based density solvers, and "
+                                          "solver.method is dfsph; use \"none\" with it");
+    for (const RigidBodySettings& b : scene.bodies)
+      if (b.dynamic) {
+        rd.fail_text("solver.acceleration", "\"chebyshev\" does not couple dynamic bodies (body '" + b.name +
+                                                "' is dynamic); use \"none\", or make the bodies static");
+        break;
+      }
+  }
   for (const SceneProblem& p : precision_problems(scene)) rd.fail_text(p.key, p.text);
   for (const SceneProblem& p : time_bound_problems(scene)) rd.fail_text(p.key, p.text);
   if (auto p = size_problem(scene, estimate_scene_size(scene), machine_size_limits())) rd.fail_text(p->key, p->text);

@@ -1,0 +1,128 @@
+// Chebyshev acceleration of the density solver (solver.acceleration = "chebyshev", chebyshev.cuh,
+// docs/physics.md "Chebyshev acceleration"): a tall column needs far fewer density iterations at
+// the same eta, the engine matches the independent reference on scenes nobody tuned for, the loader
+// refuses it where it does not apply, and the CUDA backend agrees with the CPU backend (skipped
+// without a GPU).
+#include "cuda_test_support.h"
+#include "engine_test_support.h"
+#include "random_scene.h"
+#include "reference/reference_solver.h"
+#include "scene_test_support.h"
+
+#include <gtest/gtest.h>
+
+using namespace dfpbf;
+
+namespace {
+
+// A column four times as tall as it is wide, collapsing into the other half of its box: about
+// 3k particles, 40 layers.
+Scene tall_column(const std::string& acceleration) {
+  Scene s = test::box_scene({1.0, 0.5, 2.4}, {0.0, 0.0, 0.0}, {0.5, 0.5, 2.0}, 0.025, "rdfpbf");
+  s.solver.viscosity = 1e-3;
+  s.solver.acceleration = acceleration;
+  return s;
+}
+
+std::vector<glm::dvec3> positions_by_id(Backend& b) {
+  std::vector<Vec3> x, v;
+  std::vector<uint32_t> id;
+  b.download(x, v, id);
+  std::vector<glm::dvec3> out(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) out[id[k]] = glm::dvec3(x[k].x, x[k].y, x[k].z);
+  return out;
+}
+
+struct ColumnRun {
+  double iterations = 0.0;  // a step, over steps 41-80
+  double largest = 0.0;     // rho_max / rho0 over them
+};
+
+ColumnRun run_column(const std::string& acceleration) {
+  const Scene s = tall_column(acceleration);
+  Simulation sim = test::make_simulation(s);
+  ColumnRun out;
+  for (int k = 0; k < 80; ++k) {
+    const StepReport r = sim.step();
+    EXPECT_FALSE(r.density_capped) << acceleration << ", step " << r.step;
+    EXPECT_LE(r.density_error, s.solver.density_error) << acceleration << ", step " << r.step;
+    if (k < 40) continue;
+    out.iterations += r.density_iterations / 40.0;
+    out.largest = std::max(out.largest, r.density_max);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Measured at commit time: 41.6 plain, 12.2 accelerated (rho 0.95), the largest density 1.0019 and
+// 1.0028 rho0.
+TEST(Chebyshev, TallColumnNeedsFewerDensityIterations) {
+  const ColumnRun plain = run_column("none");
+  const ColumnRun fast = run_column("chebyshev");
+  RecordProperty("plain_iterations", std::to_string(plain.iterations));
+  RecordProperty("chebyshev_iterations", std::to_string(fast.iterations));
+  EXPECT_LT(fast.iterations, 0.5 * plain.iterations) << "plain " << plain.iterations << ", chebyshev "
+                                                      << fast.iterations;
+  EXPECT_LT(fast.largest, 1.01);
+}
+
+// The engine (float) against the reference (double, its own weights and extrapolation) on random
+// boxes, blocks and throws, accelerated: within dfpbf compare's 0.05 r for 12 steps.
+TEST(Chebyshev, MatchesTheReferenceOnRandomScenes) {
+  for (unsigned seed = 11; seed <= 16; ++seed) {
+    Scene s = test::random_scene(seed, test::RandomSceneLimits{100, 800, 0.03, 0.05});
+    if (s.solver.method == "dfsph") continue;
+    s.solver.acceleration = "chebyshev";
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + test::describe_random_scene(s));
+    const InitialState st = sample_scene(s);
+    Simulation sim(s, test::make_cpu_backend(s, st));
+    reference::ReferenceSolver ref(s, st);
+    for (int k = 0; k < 12; ++k) {
+      sim.step();
+      ref.step();
+      const std::vector<glm::dvec3> x = positions_by_id(sim.backend());
+      double worst = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, glm::length(x[i] - ref.positions()[i]));
+      ASSERT_LE(worst, 0.05 * s.particle_radius) << "step " << k + 1;
+    }
+  }
+}
+
+// Where it does not apply, the loader says so, naming the file and the key.
+TEST(Chebyshev, RefusedWithDfsphAndWithDynamicBodies) {
+  nlohmann::json j = test::scene_file::base();
+  j["solver"]["acceleration"] = "chebyshev";
+  j["solver"]["method"] = "dfsph";
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.acceleration", "dfsph"});
+  j["solver"]["method"] = "rdfpbf";
+  j["bodies"] = nlohmann::json::array({{{"name", "crate"},
+                                        {"mesh", test::shipped_mesh("box.obj")},
+                                        {"position", {0.75, 0.75, 0.75}},
+                                        {"scale", 0.2},
+                                        {"dynamic", true},
+                                        {"density", 500}}});
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.acceleration", "crate", "dynamic"});
+  j["bodies"][0]["dynamic"] = false;
+  j["bodies"][0].erase("density");
+  EXPECT_NO_THROW(test::scene_file::parse(j));
+}
+
+// The same iterations on both backends (fixed counts: a stop decision at float rounding would
+// otherwise change the weights' sequence).
+TEST(CudaChebyshev, MatchesTheCpuBackend) {
+  REQUIRE_GPU();
+  Scene s = tall_column("chebyshev");
+  s.solver.min_density_iterations = s.solver.max_density_iterations = 12;
+  const InitialState st = sample_scene(s);
+  Simulation gpu(s, test::make_gpu(s, st));
+  Simulation cpu(s, test::make_cpu_backend(s, st));
+  for (int k = 0; k < 12; ++k) {
+    gpu.step();
+    cpu.step();
+    const std::vector<glm::dvec3> g = positions_by_id(gpu.backend()), c = positions_by_id(cpu.backend());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, glm::length(g[i] - c[i]));
+    ASSERT_LE(worst, 0.05 * s.particle_radius) << "step " << k + 1;
+  }
+}
