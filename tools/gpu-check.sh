@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
@@ -23,7 +23,8 @@
 #   body scenes' step rates, and a short lifebuoy run with frames; reproduce the paper's tables
 #   and figures in full mode (tools/reproduce.py --backend cuda) into $OUT/reproduce, only the
 #   frames its figures show kept; the plots need matplotlib, which the GPU machine lacks: fetch
-#   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is)
+#   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is; chebyshev
+#   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -35,7 +36,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce)
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -186,6 +187,22 @@ if [ ${#radii[@]} -gt 0 ]; then
     $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
       --csv "$OUT/bench-cuda-r$r.csv" >"$OUT/bench-cuda-r$r.log" 2>&1 &&
       note "$(bench_line cuda-r$r "$OUT/bench-cuda-r$r.csv")" || note "scale r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-r$r.log" | tr '\n' ' '))"
+  done
+fi
+
+if has chebyshev; then
+  # Issue 19: the density solver's iterations and time against particle count, plain and with
+  # Chebyshev acceleration, on the tall benchmark column at 73.4k, 282k, 1M and 4M particles
+  # (steps 11-60; CHEBYSHEV_10M=1 adds 9.8M).
+  cheb_radii=(0.025 0.0161290323 0.010638298 0.0067567568)
+  [ -z "${CHEBYSHEV_10M:-}" ] || cheb_radii+=(0.005)
+  for r in "${cheb_radii[@]}"; do
+    for a in none chebyshev; do
+      $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
+        --set solver.acceleration=$a --csv "$OUT/bench-cuda-tall-$a-r$r.csv" >"$OUT/bench-cuda-tall-$a-r$r.log" 2>&1 &&
+        note "$(bench_line tall-$a-r$r "$OUT/bench-cuda-tall-$a-r$r.csv")" ||
+        note "tall $a r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-tall-$a-r$r.log" | tr '\n' ' '))"
+    done
   done
 fi
 
