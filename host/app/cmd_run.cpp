@@ -35,13 +35,20 @@ void clear_earlier_run(OutputDir& out) {
   }
 }
 
+// ", Chebyshev rho 0.95" where the density solver is accelerated, so that a log says which solver ran.
+std::string acceleration_note(const SolverSettings& s) {
+  if (s.acceleration != "chebyshev") return "";
+  return format(", Chebyshev rho %g after %d iterations", s.chebyshev_rho, s.chebyshev_delay);
+}
+
 void print_header(const PreparedRun& prepared, const OutputDir& out, const FrameObserver& frames) {
   const Scene& scene = prepared.scene;
   RunHeader h;
   h.top = {format("dfpbf run: scene '%s' (%s)", scene.name.c_str(), scene.source_path.c_str()),
-           format("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g), dt %s %g s",
+           format("  %zu fluid + %u boundary particles, r = %g m, method %s (omega %g%s), dt %s %g s",
                   prepared.initial.fluid_positions.size(), prepared.boundary_count, scene.particle_radius,
-                  scene.solver.method.c_str(), scene.solver.omega, to_string(scene.time.mode), scene.time.dt)};
+                  scene.solver.method.c_str(), scene.solver.omega, acceleration_note(scene.solver).c_str(),
+                  to_string(scene.time.mode), scene.time.dt)};
   h.middle = {"backend: " + prepared.backend_name, prepared.backend_note, "output: " + out.dir(), frames.note()};
   print_run_header(prepared, h);
 }
