@@ -364,8 +364,8 @@ class CudaBackend final : public Backend {
   }
 
   DfsphDeviceArrays dfsph_arrays() {
-    return DfsphDeviceArrays{neighbourhood(), v_.data(),     density_.data(), alpha_.data(), lambda_.data(),
-                             delta_.data(),   partial_.data(), total_.data(),   n_};
+    return DfsphDeviceArrays{neighbourhood(), v_.data(),      density_.data(), alpha_.data(), lambda_.data(),
+                             divergence_.data(), delta_.data(), partial_.data(), total_.data(), n_};
   }
 
   // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13).

@@ -37,7 +37,7 @@ DfsphDeviceResult DfsphDevice::solve(const DfsphDeviceArrays& a, bool density, f
   if (a.n == 0) return DfsphDeviceResult{1, 0.0, 1.0};
   float* s = sum(density, a.n, stream).data();
   const DfsphDensityPhase compression{a.nb, a.v, a.density, a.alpha, dt, a.lambda, s};
-  const DfsphDivergencePhase growth{a.nb, a.v, a.alpha, a.lambda, s};
+  const DivergenceLambdaPhase growth{a.nb, a.v, a.alpha, a.lambda, a.divergence, s};
   const CorrectionPhase correction{a.nb, a.lambda, kNone, a.delta};
   const AddScaledPhase apply{a.v, a.delta, dfsph_velocity_scale(density, dt, omega), nullptr, nullptr};
   // err = the mean of s_i (density); err^v = dt times the mean of max(C^v, 0) (divergence).

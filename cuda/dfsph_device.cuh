@@ -23,6 +23,7 @@ struct DfsphDeviceArrays {
   const float* density;  // rho_i / rho0 at the step's positions
   const float* alpha;
   float* lambda;
+  float* divergence;  // C^v of the divergence solver's last measurement
   Vec3* delta;
   SumMaxD* partial;
   SumMaxD* total;

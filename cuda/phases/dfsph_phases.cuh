@@ -1,6 +1,7 @@
 // DFSPH's own phases (cuda/physics/dfsph_solver.cuh): the density and factor at the step's
 // positions, the warm start, and one density-solver measurement. The rest of DFSPH runs phases
-// the position-based methods have too (CorrectionPhase, AddScaledPhase).
+// the position-based methods have too (DivergenceLambdaPhase with its sum, CorrectionPhase,
+// AddScaledPhase).
 // Lane phases as in neighbour_row_phases.cuh.
 #pragma once
 
@@ -50,7 +51,7 @@ struct DfsphWarmStartPhase {
   DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
     const float div = velocity_divergence(i, nb, v, lanes);
     if (!writes) return;
-    const bool acts = density ? dfsph_compression(density[i], div, dt) > 0.0f : dfsph_growth(div) > 0.0f;
+    const bool acts = density ? dfsph_compression(density[i], div, dt) > 0.0f : div > 0.0f;
     const float l = dfsph_warm_multiplier(acts, sum[i], carry);
     lambda[i] = l;
     sum[i] = l;
@@ -77,26 +78,6 @@ struct DfsphDensityPhase {
     lambda[i] = l;
     sum[i] += l;
     return PhaseValue{s, density[i] + dt * div};
-  }
-};
-
-// [BK17] Algorithm 2 lines 4-6, one measurement: the density change rate C^v_i (eq. 14 of our
-// paper), lambda^v_i = max(C^v_i, 0) alpha_i, added to the solve's sum. Returns max(C^v_i, 0).
-struct DfsphDivergencePhase {
-  Neighbourhood nb;
-  const Vec3* v;
-  const float* alpha;
-  float* lambda;
-  float* sum;
-  template <class Lanes>
-  DFPBF_HD PhaseValue operator()(uint32_t i, const Lanes& lanes, bool writes) const {
-    const float div = velocity_divergence(i, nb, v, lanes);
-    if (!writes) return kNoValue;
-    const float g = dfsph_growth(div);
-    const float l = g * alpha[i];
-    lambda[i] = l;
-    sum[i] += l;
-    return PhaseValue{g, 0.0};
   }
 };
 

@@ -94,18 +94,23 @@ struct ViscosityPhase {
 };
 
 // Algorithm A2: C^v (eq. 14) and lambda^v (eq. 19) with the step's alpha; returns max(C^v, 0).
+// DFSPH's divergence solver ([BK17] Algorithm 2) is the same measurement; it also sums lambda^v
+// over the solve for its warm start (`lambda_sum`, null elsewhere).
 struct DivergenceLambdaPhase {
   Neighbourhood nb;
   const Vec3* v;
   const float* alpha;
   float* lambda;
   float* divergence;
+  float* lambda_sum = nullptr;
   template <class Lanes>
   DFPBF_HD PhaseValue operator()(uint32_t i, const Lanes& lanes, bool writes) const {
     const float cv = velocity_divergence(i, nb, v, lanes);
     if (!writes) return kNoValue;
     divergence[i] = cv;
-    lambda[i] = constraint_lambda(cv, alpha[i], true);
+    const float l = constraint_lambda(cv, alpha[i], true);
+    lambda[i] = l;
+    if (lambda_sum) lambda_sum[i] += l;
     return PhaseValue{cv > 0.0f ? cv : 0.0f, 0.0};
   }
 };

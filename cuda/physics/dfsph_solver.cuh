@@ -26,9 +26,6 @@ DFPBF_HD inline float dfsph_compression(float density_ratio, float divergence, f
   return s > 0.0f ? s : 0.0f;
 }
 
-// The divergence solver (Algorithm 2) corrects only where the density grows.
-DFPBF_HD inline float dfsph_growth(float divergence) { return divergence > 0.0f ? divergence : 0.0f; }
-
 // The warm start's multiplier: the carried share of the last sum where the solver would act on
 // the particle now, else nothing (a particle that is no longer compressed is not pushed).
 DFPBF_HD inline float dfsph_warm_multiplier(bool acts, float last_sum, float carry) {

@@ -229,8 +229,8 @@ DensityIterationResult CpuBackend::dfsph_iteration(DfsphSolver which, float dt, 
         n, DfsphDensityPhase{nb, v_.data(), density_.data(), alpha_.data(), dt, lambda_.data(), sum.data()});
     r = DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
   } else {
-    const SumMax s =
-        parallel_reduce_lanes(n, DfsphDivergencePhase{nb, v_.data(), alpha_.data(), lambda_.data(), sum.data()});
+    const SumMax s = parallel_reduce_lanes(
+        n, DivergenceLambdaPhase{nb, v_.data(), alpha_.data(), lambda_.data(), divergence_.data(), sum.data()});
     r.error = n > 0 ? static_cast<double>(dt) * s.sum / static_cast<double>(n) : 0.0;
   }
   parallel_for_lanes(n, CorrectionPhase{nb, lambda_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, delta_.data()});

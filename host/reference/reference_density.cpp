@@ -34,6 +34,14 @@ void ReferenceSolver::compute_alpha() {
   }
 }
 
+// rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib (eq. 5) at x*, with the step's sets.
+double ReferenceSolver::density_ratio(std::size_t i) const {
+  double rho = volume_ * kernel(glm::dvec3(0.0));
+  for (int j : nf_[i]) rho += volume_ * kernel(xp_[i] - xp_[j]);
+  for (int b : nb_[i]) rho += vb_[b] * kernel(xp_[i] - xb_[b]);
+  return rho;
+}
+
 // Step 4.0, the warm start (not in the paper; docs/physics.md): this step carries
 // theta times the last step's summed multipliers and applies their correction once.
 void ReferenceSolver::start_density_solve() {
@@ -56,13 +64,9 @@ double ReferenceSolver::density_iteration() {
   // (eq. 7). rho_ keeps rho/rho0 for the viscosity of step 6.
   rho_.assign(n, 0.0);
   std::vector<double> c(n, 0.0);
-  const double w0 = kernel(glm::dvec3(0.0));
   for (std::size_t i = 0; i < n; ++i) {
-    double rho = volume_ * w0;
-    for (int j : nf_[i]) rho += volume_ * kernel(xp_[i] - xp_[j]);
-    for (int b : nb_[i]) rho += vb_[b] * kernel(xp_[i] - xb_[b]);
-    rho_[i] = rho;
-    c[i] = rho - 1.0;
+    rho_[i] = density_ratio(i);
+    c[i] = rho_[i] - 1.0;
   }
 
   // 4.2: the PBF family recomputes the gradient denominator at the current x* (Macklin & Mueller).

@@ -25,13 +25,7 @@ void ReferenceSolver::dfsph_substep(ReferenceStepReport& report, const PulseCoun
   // rho_i / rho0 = V W(0) + sum_j V W_ij + sum_b V_b W_ib (eq. 5), and alpha_i of eq. (11).
   const std::size_t n = x_.size();
   rho_.assign(n, 0.0);
-  const double w0 = kernel(glm::dvec3(0.0));
-  for (std::size_t i = 0; i < n; ++i) {
-    double rho = volume_ * w0;
-    for (int j : nf_[i]) rho += volume_ * kernel(xp_[i] - xp_[j]);
-    for (int b : nb_[i]) rho += vb_[b] * kernel(xp_[i] - xb_[b]);
-    rho_[i] = rho;
-  }
+  for (std::size_t i = 0; i < n; ++i) rho_[i] = density_ratio(i);
   compute_alpha();
   if (dfsph_sum_[0].size() != n) dfsph_sum_[0].assign(n, 0.0);
   if (dfsph_sum_[1].size() != n) dfsph_sum_[1].assign(n, 0.0);

@@ -143,6 +143,7 @@ class ReferenceSolver {
   void move_bodies(double dt);                              // the rigid bodies' step, before step 1
   void predict();                                           // step 1
   void solve_density(ReferenceStepReport& report);          // step 4's loop
+  double density_ratio(std::size_t i) const;                // eq. (5) at x*
   // x* = weight (x* - before_last) + before_last, within the container (Chebyshev acceleration).
   void extrapolate(const std::vector<glm::dvec3>& before_last, double weight);
   void solve_velocity(ReferenceStepReport& report);         // step 8's loop
