@@ -8,6 +8,7 @@
 #include "random_scene.h"
 #include "reference/reference_solver.h"
 #include "scene_test_support.h"
+#include "whole_run_support.h"
 
 #include <gtest/gtest.h>
 
@@ -22,15 +23,6 @@ Scene tall_column(const std::string& acceleration) {
   s.solver.viscosity = 1e-3;
   s.solver.acceleration = acceleration;
   return s;
-}
-
-std::vector<glm::dvec3> positions_by_id(Backend& b) {
-  std::vector<Vec3> x, v;
-  std::vector<uint32_t> id;
-  b.download(x, v, id);
-  std::vector<glm::dvec3> out(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) out[id[k]] = glm::dvec3(x[k].x, x[k].y, x[k].z);
-  return out;
 }
 
 struct ColumnRun {
@@ -81,10 +73,8 @@ TEST(Chebyshev, MatchesTheReferenceOnRandomScenes) {
     for (int k = 0; k < 12; ++k) {
       sim.step();
       ref.step();
-      const std::vector<glm::dvec3> x = positions_by_id(sim.backend());
-      double worst = 0.0;
-      for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, glm::length(x[i] - ref.positions()[i]));
-      ASSERT_LE(worst, 0.05 * s.particle_radius) << "step " << k + 1;
+      ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
+          << "step " << k + 1;
     }
   }
 }
@@ -117,12 +107,5 @@ TEST(CudaChebyshev, MatchesTheCpuBackend) {
   const InitialState st = sample_scene(s);
   Simulation gpu(s, test::make_gpu(s, st));
   Simulation cpu(s, test::make_cpu_backend(s, st));
-  for (int k = 0; k < 12; ++k) {
-    gpu.step();
-    cpu.step();
-    const std::vector<glm::dvec3> g = positions_by_id(gpu.backend()), c = positions_by_id(cpu.backend());
-    double worst = 0.0;
-    for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, glm::length(g[i] - c[i]));
-    ASSERT_LE(worst, 0.05 * s.particle_radius) << "step " << k + 1;
-  }
+  test::expect_runs_agree(gpu, cpu, 12, 0.05 * s.particle_radius);
 }

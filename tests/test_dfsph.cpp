@@ -8,6 +8,7 @@
 #include "random_scene.h"
 #include "reference/reference_solver.h"
 #include "scene_test_support.h"
+#include "whole_run_support.h"
 
 #include <gtest/gtest.h>
 
@@ -23,21 +24,8 @@ Scene small_dam_break() {
   return s;
 }
 
-std::vector<Vec3> positions_by_id(Backend& b) {
-  std::vector<Vec3> x, v, out;
-  std::vector<uint32_t> id;
-  b.download(x, v, id);
-  out.resize(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) out[id[k]] = x[k];
-  return out;
-}
-
 double largest_difference(Backend& b, reference::ReferenceSolver& ref) {
-  const std::vector<Vec3> x = positions_by_id(b);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    worst = std::max(worst, glm::length(glm::dvec3(x[i].x, x[i].y, x[i].z) - ref.positions()[i]));
-  return worst;
+  return test::largest_gap(test::positions_by_id(b), ref.positions());
 }
 
 }  // namespace
@@ -62,43 +50,9 @@ TEST(Dfsph, DamBreakMeetsBothStopRules) {
   RecordProperty("mean_density_iterations", std::to_string(iterations / steps));
 }
 
-// A column settled on the box's floor and restarted at rest: no flow builds up (gravity adds
-// 0.05 m/s a step), the column neither sinks nor rises, and no particle wanders.
-TEST(Dfsph, RestingColumnStaysAtRest) {
-  Scene s = test::box_scene({0.5, 0.5, 0.7}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.4}, 0.025, "dfsph");
-  s.solver.viscosity = 2e-2;
-  Simulation settle = test::make_simulation(s);
-  for (int k = 0; k < 300; ++k) settle.step();
-  InitialState settled;
-  settled.fluid_positions = test::to_dvec3s(positions_by_id(settle.backend()));
-  settled.fluid_velocities.assign(settled.fluid_positions.size(), glm::dvec3(0.0));
-  settled.boundary_positions = sample_scene(s).boundary_positions;
-  const auto mean_height = [](const std::vector<glm::dvec3>& x) {
-    double z = 0.0;
-    for (const auto& p : x) z += p.z;
-    return z / static_cast<double>(x.size());
-  };
-  s.solver.viscosity = 1e-3;
-  Simulation sim(s, test::make_cpu_backend(s, settled));
-  double worst_mean_speed = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    const StepReport r = sim.step();
-    EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
-    EXPECT_LT(r.velocity_max, 0.3) << "step " << r.step;
-    std::vector<Vec3> x, v;
-    std::vector<uint32_t> id;
-    sim.backend().download(x, v, id);
-    double mean_speed = 0.0;
-    for (const Vec3& u : v) mean_speed += length(u);
-    worst_mean_speed = std::max(worst_mean_speed, mean_speed / static_cast<double>(v.size()));
-  }
-  EXPECT_LT(worst_mean_speed, 0.06);
-  const std::vector<glm::dvec3> end = test::to_dvec3s(positions_by_id(sim.backend()));
-  EXPECT_NEAR(mean_height(end), mean_height(settled.fluid_positions), 0.1 * s.particle_radius);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < end.size(); ++i) worst = std::max(worst, glm::length(end[i] - settled.fluid_positions[i]));
-  EXPECT_LT(worst, 3.0 * s.particle_radius);
-}
+// A column settled on the box's floor and restarted at rest stays at rest
+// (whole_run_support.h says what that asks).
+TEST(Dfsph, RestingColumnStaysAtRest) { test::expect_column_stays_at_rest("dfsph", 0.0); }
 
 // The engine (float, OpenMP) against the reference (double, plain loops, its own reading of
 // docs/physics.md) on random boxes, blocks, throws and winds, run as DFSPH: within dfpbf compare's
@@ -131,12 +85,7 @@ TEST(Dfsph, MatchesTheReferenceOnRandomScenes) {
 TEST(Dfsph, WarmStartSavesIterationsOnARestingLayer) {
   Scene s = test::box_scene({0.5, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.25}, 0.025, "dfsph");
   s.solver.viscosity = 2e-2;
-  Simulation settle = test::make_simulation(s);
-  for (int k = 0; k < 200; ++k) settle.step();
-  InitialState st;
-  st.fluid_positions = test::to_dvec3s(positions_by_id(settle.backend()));
-  st.fluid_velocities.assign(st.fluid_positions.size(), glm::dvec3(0.0));
-  st.boundary_positions = sample_scene(s).boundary_positions;
+  const InitialState st = test::settled_at_rest(s, 200);
 
   Simulation warm(s, test::make_cpu_backend(s, st));
   InitialState cold_state = st;
@@ -181,14 +130,7 @@ TEST(CudaDfsph, MatchesTheCpuBackend) {
   const InitialState st = sample_scene(s);
   Simulation gpu(s, test::make_gpu(s, st));
   Simulation cpu(s, test::make_cpu_backend(s, st));
-  for (int k = 0; k < 12; ++k) {
-    gpu.step();
-    cpu.step();
-    const std::vector<Vec3> g = positions_by_id(gpu.backend()), c = positions_by_id(cpu.backend());
-    double worst = 0.0;
-    for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, static_cast<double>(length(g[i] - c[i])));
-    ASSERT_LE(worst, 0.05 * s.particle_radius) << "step " << k + 1;
-  }
+  test::expect_runs_agree(gpu, cpu, 12, 0.05 * s.particle_radius);
 }
 
 TEST(CudaDfsph, StaysWithinCompareToleranceOfTheReference) {

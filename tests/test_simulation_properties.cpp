@@ -3,6 +3,7 @@
 // needs fewer density iterations than DFPBF (Table 1), and runs repeat bit for bit whatever
 // the number of threads.
 #include "engine_test_support.h"
+#include "whole_run_support.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -51,72 +52,16 @@ std::vector<Vec3> positions_by_id(Backend& b) {
   return out;
 }
 
-// Runs the resting column of RestingColumnStaysAtRest with the given warm start and returns the
-// mean density iterations of its 200 checked steps.
-double expect_column_stays_at_rest(double warm_start);
-
-TEST(EngineSimulation, RestingColumnStaysAtRest) { expect_column_stays_at_rest(0.0); }
+TEST(EngineSimulation, RestingColumnStaysAtRest) { test::expect_column_stays_at_rest("rdfpbf", 0.0); }
 
 // The warm start carries the last step's multipliers: a column at rest, whose pressure hardly
 // changes from step to step, then needs far fewer iterations, and must stay at rest as well.
 TEST(EngineSimulation, WarmStartedRestingColumnStaysAtRestWithFewerIterations) {
-  const double cold = expect_column_stays_at_rest(0.0);
-  const double warm = expect_column_stays_at_rest(0.5);
+  const double cold = test::expect_column_stays_at_rest("rdfpbf", 0.0);
+  const double warm = test::expect_column_stays_at_rest("rdfpbf", 0.5);
   RecordProperty("cold_iterations", std::to_string(cold));
   RecordProperty("warm_iterations", std::to_string(warm));
   EXPECT_LT(warm, 0.75 * cold) << "cold " << cold << ", warm " << warm;
-}
-
-double expect_column_stays_at_rest(double warm_start) {
-  SCOPED_TRACE("warm start " + std::to_string(warm_start));
-  // A column filling its box's floor. The cubic start lattice is not an equilibrium of a fluid
-  // held by density constraints alone (the free surface compacts, and layers next to walls and
-  // edges rearrange), so the column first settles with strong viscosity; it is then restarted at
-  // rest with the ordinary viscosity. What must hold from there: no flow builds up (the mean
-  // speed stays at a few cm/s, against the 0.05 m/s that gravity adds in every step), the
-  // column does not sink or rise, no particle travels farther than three radii, and every step
-  // meets the density error eta.
-  Scene s = test::box_scene({0.5, 0.5, 0.7}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.4}, 0.025, "rdfpbf");
-  s.solver.viscosity = 2e-2;
-  Simulation settle = test::make_simulation(s);
-  run_steps(settle, 300);
-  InitialState settled;
-  settled.fluid_positions = test::to_dvec3s(positions_by_id(settle.backend()));
-  settled.fluid_velocities.assign(settled.fluid_positions.size(), glm::dvec3(0.0));
-  settled.boundary_positions = sample_scene(s).boundary_positions;
-  const auto mean_height = [](const std::vector<glm::dvec3>& x) {
-    double z = 0.0;
-    for (const auto& p : x) z += p.z;
-    return z / static_cast<double>(x.size());
-  };
-
-  s.solver.viscosity = 1e-3;
-  s.solver.warm_start = warm_start;
-  Simulation sim(s, test::make_cpu_backend(s, settled));
-  double worst_mean_speed = 0.0;
-  double iterations = 0.0;
-  for (int step = 0; step < 200; ++step) {
-    const StepReport r = sim.step();
-    iterations += r.density_iterations;
-    EXPECT_LE(r.density_error, s.solver.density_error) << "step " << r.step;
-    EXPECT_LT(r.velocity_max, 0.3) << "step " << r.step;
-    std::vector<Vec3> x, v;
-    std::vector<uint32_t> id;
-    sim.backend().download(x, v, id);
-    double mean_speed = 0.0;
-    for (const Vec3& u : v) mean_speed += length(u);
-    worst_mean_speed = std::max(worst_mean_speed, mean_speed / static_cast<double>(v.size()));
-  }
-  EXPECT_LT(worst_mean_speed, 0.06);
-  const std::vector<glm::dvec3> end = test::to_dvec3s(positions_by_id(sim.backend()));
-  EXPECT_NEAR(mean_height(end), mean_height(settled.fluid_positions), 0.1 * s.particle_radius);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < end.size(); ++i) {
-    const glm::dvec3 d = end[i] - settled.fluid_positions[i];
-    worst = std::max(worst, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
-  }
-  EXPECT_LT(worst, 3.0 * s.particle_radius) << "particles of a resting column should not wander";
-  return iterations / 200.0;
 }
 
 class DamBreak : public ::testing::TestWithParam<double> {};  // the warm start
