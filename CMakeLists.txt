@@ -155,6 +155,8 @@ add_executable(dfpbf
   host/app/scene_options.cpp)
 target_link_libraries(dfpbf PRIVATE dfpbf_scene_loader dfpbf_engine dfpbf_reference dfpbf_io)
 target_include_directories(dfpbf PRIVATE ${CLI11_INCLUDE_DIR})
+# Where `run` finds tools/make-video.py, its video path without ffmpeg (host/app/video.cpp).
+target_compile_definitions(dfpbf PRIVATE DFPBF_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 if(DFPBF_HAVE_RENDER)
   target_link_libraries(dfpbf PRIVATE dfpbf_render)
 endif()

@@ -44,7 +44,12 @@ set(DFPBF_SHADERS
   ${PROJECT_SOURCE_DIR}/shaders/points.vert ${PROJECT_SOURCE_DIR}/shaders/points.frag
   ${PROJECT_SOURCE_DIR}/shaders/lines.vert ${PROJECT_SOURCE_DIR}/shaders/lines.frag
   ${PROJECT_SOURCE_DIR}/shaders/overlay.vert ${PROJECT_SOURCE_DIR}/shaders/overlay.frag
-  ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag)
+  ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+  ${PROJECT_SOURCE_DIR}/shaders/fullscreen.vert ${PROJECT_SOURCE_DIR}/shaders/sky.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/sky.frag ${PROJECT_SOURCE_DIR}/shaders/room.vert
+  ${PROJECT_SOURCE_DIR}/shaders/room.frag ${PROJECT_SOURCE_DIR}/shaders/water_depth.frag
+  ${PROJECT_SOURCE_DIR}/shaders/water_thickness.frag ${PROJECT_SOURCE_DIR}/shaders/water_smooth.frag
+  ${PROJECT_SOURCE_DIR}/shaders/water_shade.frag)
 set(DFPBF_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/render/embedded_shaders.h)
 add_custom_command(
   OUTPUT ${DFPBF_SHADER_HEADER}
@@ -60,6 +65,7 @@ add_library(dfpbf_render STATIC
   egl_context.cpp
   gl_program.cpp
   point_renderer.cpp
+  water_renderer.cpp
   mesh_normals.cpp
   mesh_renderer.cpp
   png_writer.cpp

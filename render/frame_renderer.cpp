@@ -162,11 +162,27 @@ void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container,
   style.speed_max = speed_max;
   style.body_radius = body_radius_;
   style.body_colour = body_colour_;
+  style.water = style_ == RenderStyle::water;
+  style.water_view = water_view_;
+  style.room = container;
   const Camera camera = camera_for(container);
   impl_->points.draw(camera, count, draw_container_ ? &container : nullptr, style,
                      [&] { impl_->meshes.draw(camera, width_, height_); });
-  if (overlay_) impl_->points.draw_overlay(overlay_triangles(width_, height_, speed_min_, speed_max, time_s_));
+  if (overlay_)
+    impl_->points.draw_overlay(
+        overlay_triangles(width_, height_, speed_min_, speed_max, time_s_, style_ == RenderStyle::particles));
   impl_->points.end_frame();
+}
+
+bool FrameRenderer::read_water_layers(std::vector<float>* raw_depth, std::vector<float>* smoothed_depth,
+                                      std::vector<float>* thickness) {
+  impl_->context.make_current();
+  const WaterRenderer* water = impl_->points.water();
+  if (!water) return false;
+  if (raw_depth) water->read_depth(false, *raw_depth);
+  if (smoothed_depth) water->read_depth(true, *smoothed_depth);
+  if (thickness) water->read_thickness(*thickness);
+  return true;
 }
 
 static_assert(FrameRenderer::kReadBackSlots == PointRenderer::kReadBackSlots);

@@ -12,6 +12,7 @@
 #include "render/colour_map.h"
 #include "render/render_error.h"
 #include "render/render_mesh.h"
+#include "render/water_renderer.h"
 
 #include <array>
 #include <cstdint>
@@ -22,6 +23,10 @@
 #include <vector>
 
 namespace dfpbf::render {
+
+// How the fluid looks: lit spheres coloured by speed (for checking a simulation), or a water
+// surface (render/water_renderer.h: for showing one). render.style, dfpbf run --style.
+enum class RenderStyle { particles, water };
 
 class FrameRenderer {
  public:
@@ -61,6 +66,17 @@ class FrameRenderer {
   // One model matrix a mesh, in set_meshes' order, used by every following draw until changed;
   // throws RenderError when the count is not the meshes'.
   void set_mesh_transforms(const std::vector<ModelMatrix>& models);
+
+  // The style of the following draws (default particles). In the water style the overlay shows
+  // the time without the colour bar; water_view picks a term of the shading instead (tests).
+  void set_style(RenderStyle style) { style_ = style; }
+  RenderStyle style() const { return style_; }
+  void set_water_view(WaterView view) { water_view_ = view; }
+  // The water style's layers of the last draw, bottom row first (null: not wanted): the
+  // view-space depth before and after smoothing (no water: WaterRenderer::no_water() or more)
+  // and the thickness, m. False, nothing read, when no frame was drawn in the water style.
+  bool read_water_layers(std::vector<float>* raw_depth, std::vector<float>* smoothed_depth,
+                         std::vector<float>* thickness);
 
   // Whether frames carry the overlay (render/overlay.h: the colour bar in m/s along the right
   // edge, the simulated time top left; default true), and the time it shows.
@@ -110,6 +126,8 @@ class FrameRenderer {
   std::optional<Camera> camera_;
   bool draw_container_ = true;
   bool overlay_ = true;
+  RenderStyle style_ = RenderStyle::particles;
+  WaterView water_view_ = WaterView::shaded;
   double time_s_ = 0.0;
   float speed_min_ = 0.0f;
   float body_radius_ = 0.025f;

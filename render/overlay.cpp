@@ -100,13 +100,12 @@ PixelRect overlay_tick_mark(const OverlayLayout& l, int k) {
 
 int overlay_label_x(const OverlayLayout& l) { return l.bar.x1 + 3 * l.scale; }
 
-std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s) {
-  const OverlayLayout l = overlay_layout(width, height);
+namespace {
+
+// The colour bar with its ticks, labels and unit (the particle style's).
+void push_colour_bar(std::vector<float>& v, const OverlayLayout& l, float speed_min, float speed_max) {
   const int s = l.scale;
   const Rgb grey{kTextGrey, kTextGrey, kTextGrey};
-  std::vector<float> v;
-  v.reserve(40000);
-
   // The bar, linear in speed: many thin bands so that the non-linear map is followed closely.
   const int bands = std::max(1, std::min(128, l.bar.y1 - l.bar.y0));
   const float h = static_cast<float>(l.bar.y1 - l.bar.y0);
@@ -129,7 +128,19 @@ std::vector<float> overlay_triangles(int width, int height, float speed_min, flo
               static_cast<float>(t.y0 - 3 * s), s, grey);
   }
   push_text(v, "m/s", static_cast<float>(l.bar.x0), static_cast<float>(l.bar.y0 - 12 * s), s, grey);
+}
 
+}  // namespace
+
+std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s,
+                                     bool colour_bar) {
+  const OverlayLayout l = overlay_layout(width, height);
+  const int s = l.scale;
+  const Rgb grey{kTextGrey, kTextGrey, kTextGrey};
+  std::vector<float> v;
+  v.reserve(40000);
+
+  if (colour_bar) push_colour_bar(v, l, speed_min, speed_max);
   char t[48];
   std::snprintf(t, sizeof t, "t = %.2f s", time_s);
   push_text(v, t, static_cast<float>(l.time_text.x0), static_cast<float>(l.time_text.y0), s, grey);

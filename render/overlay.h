@@ -35,7 +35,9 @@ constexpr int kOverlayTicks = 5;
 PixelRect overlay_tick_mark(const OverlayLayout& layout, int k);
 int overlay_label_x(const OverlayLayout& layout);
 
-// Triangles (x, y, r, g, b per vertex; pixels from the top-left) for a frame of width x height.
-std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s);
+// Triangles (x, y, r, g, b per vertex; pixels from the top-left) for a frame of width x height;
+// without the colour bar where the frame's colours are not speeds (the water style).
+std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s,
+                                     bool colour_bar = true);
 
 }  // namespace dfpbf::render

@@ -50,6 +50,7 @@ struct PointRenderer::Gl {
   std::size_t capacity = 0;       // particles the fluid buffer holds
   std::size_t body_count = 0;
   glm::mat4 view{1.0f}, proj{1.0f};
+  std::unique_ptr<WaterRenderer> water;  // made by the first draw in the water style
 };
 
 namespace {
@@ -245,29 +246,51 @@ void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const
     g.timing_running = true;
   }
 
-  glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
-  glViewport(0, 0, width_, height_);
-  glClearColor(kBackground[0], kBackground[1], kBackground[2], 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glEnable(GL_MULTISAMPLE);
-
-  if (draw_solids) {
-    draw_solids();
-    glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);  // in case it bound another
+  if (style.water) {
+    draw_water(camera, particle_count, style, draw_solids);
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
+    glViewport(0, 0, width_, height_);
+    glClearColor(kBackground[0], kBackground[1], kBackground[2], 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
+    glEnable(GL_MULTISAMPLE);
+    if (draw_solids) {
+      draw_solids();
+      glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);  // in case it bound another
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+    }
+    if (particle_count > 0) draw_points(g.point_vao, particle_count, style.radius, nullptr, style);
+    if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
   }
-  if (particle_count > 0) draw_points(g.point_vao, particle_count, style.radius, nullptr, style);
-  if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
   if (container) draw_container(*container);
   glBindVertexArray(0);
   glUseProgram(0);
   resolve();
   check_gl("PointRenderer::draw");
 }
+
+// The water style: what lies behind the water (sky, walls, bodies) into the water renderer's
+// background, then the water over it into the multisampled framebuffer.
+void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count, const ParticleStyle& style, const std::function<void()>& draw_solids) {
+  Gl& g = *gl_;
+  if (!g.water) g.water = std::make_unique<WaterRenderer>(width_, height_);
+  g.water->draw_background(camera, &style.room);
+  if (draw_solids) {
+    draw_solids();
+    g.water->bind_background();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+  }
+  if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
+  g.water->draw_water(camera, g.point_vao, particle_count, style.radius, g.msaa_fbo, style.water_view);
+}
+
+const WaterRenderer* PointRenderer::water() const { return gl_->water.get(); }
 
 void PointRenderer::draw_container(const RenderBox& container) {
   Gl& g = *gl_;

@@ -6,6 +6,7 @@
 
 #include "render/camera.h"
 #include "render/colour_map.h"
+#include "render/water_renderer.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +23,9 @@ struct ParticleStyle {
   float speed_max = 1.0f;
   float body_radius = 0.025f;      // body particles' sphere radius, m
   Rgb body_colour = kBodyColour;
+  bool water = false;                    // the water style (render/water_renderer.h) instead of lit spheres
+  WaterView water_view = WaterView::shaded;
+  RenderBox room;                        // the water style's floor and walls (the container)
 };
 
 class PointRenderer {
@@ -58,6 +62,9 @@ class PointRenderer {
   // the sprites (which write their spheres' depth) hide each other by the depth test.
   void draw(const Camera& camera, std::size_t particle_count, const RenderBox* container, const ParticleStyle& style,
             const std::function<void()>& draw_solids = {});
+  // The water style's passes, made by the first draw in that style; null before.
+  const WaterRenderer* water() const;
+
   // Draws the overlay triangles (overlay_triangles(): x, y, r, g, b a vertex, pixels from the
   // top-left) over the last draw(), without depth test; counted in the draw's GPU time.
   void draw_overlay(const std::vector<float>& triangles);
@@ -81,6 +88,8 @@ class PointRenderer {
  private:
   void resolve();  // the multisampled framebuffer into the one-sample one
   void draw_container(const RenderBox& container);  // its 12 edges as lines
+  void draw_water(const Camera& camera, std::size_t particle_count, const ParticleStyle& style,
+                  const std::function<void()>& draw_solids);
   void draw_points(unsigned vao, std::size_t count, float radius, const Rgb* fixed_colour, const ParticleStyle& style);
   struct Gl;
   std::unique_ptr<Gl> gl_;

@@ -324,6 +324,39 @@ TEST(VideoCli, WithoutFfmpegTheRunSaysHowToMakeTheVideoLater) {
   EXPECT_NE(r.output.find("tools/make-video.py " + t / "out/frames"), std::string::npos) << r.output;
 }
 
+// Without ffmpeg but with python3 (the GPU machine: OpenCV, no ffmpeg), `run` goes through
+// tools/make-video.py and says which encoder made the video; where that Python has no cv2 it
+// says why there is none and how to make it later, and leaves no partial file.
+TEST(VideoCli, WithoutFfmpegRunUsesTheScriptAndNamesTheEncoder) {
+  std::string why;
+  if (!renderer_available(why)) GTEST_SKIP() << "no renderer: " << why;
+  const std::string python = shell("python3 -c 'import sys; print(sys.executable)'").output;
+  if (python.empty()) GTEST_SKIP() << "no python3";
+  TempDir t;
+  fs::create_directories(t / "bin");
+  fs::create_symlink(python.substr(0, python.find('\n')), t / "bin/python3");
+  std::ofstream(t / "tiny.json") << tiny_scene(0.05);
+  const ShellResult r = shell("PATH=" + t / "bin" + " " + std::string(DFPBF_BINARY) + " run " + t / "tiny.json" +
+                              " --backend cpu --quiet --fps 20 --width 64 --height 48 --out " + t / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("ffmpeg was not found"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(t / "out/video.mp4.log.partial"));
+  EXPECT_FALSE(fs::exists(t / "out/video.partial.mp4"));
+  std::ifstream js(t / "out/run.json");
+  const auto summary = nlohmann::json::parse(js);
+  if (have_cv2() && cv2_writes_mp4()) {
+    ASSERT_TRUE(fs::exists(t / "out/video.mp4")) << r.output;
+    EXPECT_EQ(summary.at("video").get<std::string>(), "video.mp4");
+    EXPECT_NE(r.output.find("through OpenCV"), std::string::npos) << r.output;
+  } else {
+    EXPECT_FALSE(fs::exists(t / "out/video.mp4"));
+    EXPECT_TRUE(summary.at("video").is_null());
+    EXPECT_NE(r.output.find("tools/make-video.py made none"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("OpenCV"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("make it later with tools/make-video.py"), std::string::npos) << r.output;
+  }
+}
+
 TEST(VideoCli, InterruptedRunLeavesOnlyCompleteFrames) {
   std::string why;
   if (!renderer_available(why)) GTEST_SKIP() << "no renderer: " << why;

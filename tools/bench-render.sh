@@ -4,6 +4,7 @@
 #   default  scenes/default.json, 20 steps in (8,664 particles, the water moving)
 #   1m       a synthetic 1M-particle set: the 73.4k dam break's box and block at r = 0.010638298 (just above 1/94)
 #            (about 1.0M fluid particles in their initial lattice), no steps (--render-only)
+# each also as CASE-water, the same in the water style (--style water; docs/rendering.md),
 # and writes one CSV row a case to $OUT/bench-render.csv (logs and the bench CSVs beside it):
 #   case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,
 #   median_readback_ms,median_png_ms,frame_path_ms,frames_per_s,commit
@@ -11,7 +12,7 @@
 # pipelined (PNGs on the workers), from the first timed frame to the last PNG written.
 #
 #   tools/bench-render.sh [--build DIR] [--backend auto|cpu|cuda] [--width W] [--height H]
-#                         [--frames N] [CASE ...]          (cases: default 1m; default: both)
+#                         [--frames N] [CASE ...]   (cases: default 1m default-water 1m-water; default: all)
 # OUT (environment) names the output folder; default bench/out/render.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,12 +24,12 @@ while [ $# -gt 0 ]; do
     --width) width=$2; shift 2 ;;
     --height) height=$2; shift 2 ;;
     --frames) frames=$2; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     -*) echo "bench-render.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
-[ ${#cases[@]} -gt 0 ] || cases=(default 1m)
+[ ${#cases[@]} -gt 0 ] || cases=(default 1m default-water 1m-water)
 bin=$build/dfpbf
 [ -x "$bin" ] || { echo "bench-render.sh: no $bin (build first: tools/build.sh)" >&2; exit 2; }
 out=${OUT:-bench/out/render}
@@ -39,11 +40,14 @@ csv=$out/bench-render.csv
 echo "case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,median_readback_ms,median_png_ms,frame_path_ms,frames_per_s,commit" >"$csv"
 
 for c in "${cases[@]}"; do
-  case "$c" in
+  style=particles
+  case "$c" in *-water) style=water ;; esac
+  case "${c%-water}" in
     default) args=(scenes/default.json --render --steps 20 --warmup 0) ;;
     1m) args=(scenes/dam_break_73k.json --render-only --set particle_radius=0.010638298) ;;
-    *) echo "bench-render.sh: unknown case '$c' (default, 1m)" >&2; exit 2 ;;
+    *) echo "bench-render.sh: unknown case '$c' (default, 1m, default-water, 1m-water)" >&2; exit 2 ;;
   esac
+  args+=(--style "$style")
   log=$out/bench-render-$c.log
   if ! "$bin" bench "${args[@]}" --backend "$backend" --frames "$frames" --width "$width" --height "$height" \
        --csv "$out/bench-render-$c-phases.csv" --frames-dir "$out/frames-$c" >"$log" 2>&1; then

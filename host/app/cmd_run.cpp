@@ -90,6 +90,7 @@ nlohmann::json run_summary(const PreparedRun& prepared, const StepTotals& t, con
           {"bounded_corrections", t.bounded_corrections},
           {"frames", f.frames},
           {"frame_timings", f.frames > 0 ? json("frames.csv") : json(nullptr)},
+          {"frame_style", f.style.empty() ? json(nullptr) : json(f.style)},
           {"median_frame_sim_ms", fm.sim_ms},
           {"median_attributes_ms", fm.attributes_ms},
           {"median_render_ms", fm.render_ms},

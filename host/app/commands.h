@@ -49,6 +49,7 @@ struct RunOptions {
   int width = 1280;
   int height = 720;
   double speed_max = -1.0;       // top of the colour map in m/s; < 0: render.speed_max, else sqrt(2 |g| H)
+  std::string style;             // "particles" or "water"; empty: render.style
 };
 
 struct CompareOptions {
@@ -64,6 +65,7 @@ struct BenchOptions {
   // path (particles to GL, draw, read-back, PNG on the workers) into frames_dir.
   bool render = false;
   bool render_only = false;      // no steps at all: the initial state
+  std::string style;             // the frames' style; empty: render.style
   int frames = 30;
   int width = 1920;
   int height = 1080;

@@ -27,6 +27,8 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   try_sharing_ = settings.cuda_device >= 0;
   const RenderSettings& look = scene.render;
   fps_ = settings.fps > 0 ? settings.fps : look.fps;
+  style_ = settings.style.empty() ? look.style : settings.style;
+  renderer_->set_style(style_ == "water" ? render::RenderStyle::water : render::RenderStyle::particles);
   box_.min = to_vec3(scene.container.min);
   box_.max = to_vec3(scene.container.max);
   radius_ = static_cast<float>(scene.particle_radius);

@@ -35,6 +35,7 @@ struct FrameSettings {
   double fps = -1.0;        // < 0: the scene's render.fps
   double speed_max = -1.0;  // < 0: the scene's render.speed_max, else automatic
   int cuda_device = -1;     // the CUDA backend's device (>= 0): render there and share buffers
+  std::string style;        // "particles" or "water"; empty: the scene's render.style
 };
 
 class FrameOutput {
@@ -50,6 +51,7 @@ class FrameOutput {
   float speed_min() const { return speed_min_; }
   float speed_max() const { return speed_max_; }
   double fps() const { return fps_; }
+  const std::string& style() const { return style_; }
 
   // Creates DIR (the frames folder); call once the output folder exists.
   void open(const std::string& frames_dir);
@@ -87,6 +89,7 @@ class FrameOutput {
   render::RenderBox box_;
   float radius_ = 0.0f, speed_min_ = 0.0f, speed_max_ = 1.0f;
   double fps_ = 30.0;
+  std::string style_;
   bool try_sharing_ = false;
   bool shared_ = false;  // the last frame's particles came through CUDA-GL sharing
   std::vector<Vec3> x_, v_;

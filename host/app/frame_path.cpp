@@ -76,13 +76,20 @@ class RenderedFrames : public FrameObserver {
   std::string note() const override {
     char note[2048];
     std::snprintf(note, sizeof note,
-                  "frames: %s/frame_NNNNN.png, %g a simulated second, %dx%d, colours %.2f to %.2f m/s\n"
+                  "frames: %s/frame_NNNNN.png, %g a simulated second, %dx%d, %s\n"
                   "  renderer: %s\n  render device: %s",
-                  dir_.c_str(), output_->fps(), width_, height_, output_->speed_min(), output_->speed_max(),
+                  dir_.c_str(), output_->fps(), width_, height_, look().c_str(),
                   output_->renderer_description().c_str(), output_->device_note().c_str());
     return note;
   }
   FrameRunSummary summary() const override { return summary_; }
+  // The style, and the speed colours where the style shows them.
+  std::string look() const {
+    if (output_->style() == "water") return "water style";
+    char s[128];
+    std::snprintf(s, sizeof s, "particle style, colours %.2f to %.2f m/s", output_->speed_min(), output_->speed_max());
+    return s;
+  }
 
   void on_start(Simulation& sim) override {
     if (sim.bodies()) output_->set_body_poses(*sim.bodies());
@@ -101,6 +108,7 @@ class RenderedFrames : public FrameObserver {
     summary_.written = output_->written();
     summary_.fps = output_->fps();
     summary_.sharing = output_->sharing_note();
+    summary_.style = output_->style();
     summary_.timings = summarise_frame_timings(output_->timings());
   }
   // A run that stops early keeps every frame it started, and their timings as
@@ -127,6 +135,7 @@ std::unique_ptr<FrameObserver> start_frames(const RunOptions& o, const PreparedR
   fs.height = o.height;
   fs.fps = o.fps;
   fs.speed_max = o.speed_max;
+  fs.style = o.style;
   fs.cuda_device = prepared.cuda_device;
   return std::make_unique<RenderedFrames>(fs, prepared);
 }
@@ -140,6 +149,7 @@ FramePathTiming time_frame_path(const BenchOptions& o, PreparedRun& prepared) {
   fs.width = o.width;
   fs.height = o.height;
   fs.fps = 1.0;  // frame k at t = k: one frame a catch_up below
+  fs.style = o.style;
   fs.cuda_device = prepared.cuda_device;
   FramePathTiming result;
   result.frames_dir = o.frames_dir.empty() ? "out/bench/" + prepared.scene.name + "-frames" : o.frames_dir;

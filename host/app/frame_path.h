@@ -26,6 +26,7 @@ struct FrameRunSummary {
   long written = 0;     // PNGs written
   double fps = 0.0;     // frames a simulated second
   std::string sharing;  // how the particles reached the GL buffer
+  std::string style;    // "particles" or "water"; empty without frames
   FrameTimingSummary timings;
 };
 

@@ -38,6 +38,9 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& run, bool& no_frames, bool&
   run_cmd->add_option("--height", run.height, "frame height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   run_cmd->add_option("--speed-max", run.speed_max, "speed at the top of the colour map, m/s (default the scene's render.speed_max, else sqrt(2 g H))")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--style", run.style, "how the fluid looks: particles (lit spheres by speed) or water "
+                                            "(default the scene's render.style)")
+      ->check(CLI::IsMember({"particles", "water"}));
   run_cmd->add_flag("--no-frames", no_frames, "write no frames (DIR/frames/)");
   run_cmd->add_flag("--print-scene", print_scene,
                     "print the scene as loaded (overrides applied, every default filled in) as JSON and exit "
@@ -55,6 +58,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& bench) {
                                                 "(particles to GL, draw, read-back, PNG)");
   auto* render_only = bench_cmd->add_flag("--render-only", bench.render_only,
                                           "time only the frame path, on the initial state (no steps)");
+  bench_cmd->add_option("--style", bench.style, "frame style with --render: particles or water (default the scene's "
+                                                "render.style)")
+      ->check(CLI::IsMember({"particles", "water"}));
   bench_cmd->add_option("--frames", bench.frames, "frames timed with --render")->check(CLI::PositiveNumber)->capture_default_str();
   bench_cmd->add_option("--width", bench.width, "frame width with --render")->check(CLI::Range(1, 8192))->capture_default_str();
   bench_cmd->add_option("--height", bench.height, "frame height with --render")->check(CLI::Range(1, 8192))->capture_default_str();

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
+#include <fstream>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -34,6 +36,74 @@ std::string find_on_path(const std::string& program) {
   return "";
 }
 
+namespace {
+
+// tools/make-video.py of the source tree this program was built from, or "" when it is gone.
+std::string make_video_script() {
+#if defined(DFPBF_TOOLS_DIR)
+  const std::string s = std::string(DFPBF_TOOLS_DIR) + "/make-video.py";
+  struct stat st{};
+  if (::stat(s.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return s;
+#endif
+  return "";
+}
+
+// Runs argv with stdout and stderr into `log`; the exit status, or -1 when it did not start.
+int run_logged(std::vector<std::string> args, const std::string& log) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The last non-empty line of a file.
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+// Without ffmpeg: tools/make-video.py, which falls back to Python's OpenCV (the GPU machine has
+// OpenCV and no ffmpeg). Returns false, r untouched, when there is no python3 or no script.
+bool video_through_script(const std::string& frames_dir, const std::string& out_path, double fps,
+                          const std::string& later, VideoResult& r) {
+  const std::string python = find_on_path("python3"), script = make_video_script();
+  if (python.empty() || script.empty()) return false;
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", fps);
+  const std::string log = out_path + ".log.partial";
+  const int code = run_logged({python, script, frames_dir, out_path, "--fps", rate}, log);
+  const std::string said = last_line(log);
+  std::error_code ec;
+  std::filesystem::remove(log, ec);
+  if (code == 0 && std::filesystem::exists(out_path)) {
+    // make-video.py's last line: "make-video: OUT: N frames at F a second, CODEC through ..."
+    const std::size_t how = said.find(" a second, ");
+    r.made = true;
+    r.message = "video: " + out_path + " (ffmpeg was not found; " +
+                (how == std::string::npos ? said : said.substr(how + 11)) + ", " + rate + " frames a second)";
+    return true;
+  }
+  r.message = "video: ffmpeg was not found on the PATH and tools/make-video.py made none (" + said +
+              "), so no video.mp4; make it later with " + later;
+  return true;
+}
+
+}  // namespace
+
 VideoResult make_video(const std::string& frames_dir, const std::string& out_path, double fps) {
   VideoResult r;
   const std::string later = "tools/make-video.py " + frames_dir + " " + out_path + " --fps " + [&] {
@@ -43,6 +113,7 @@ VideoResult make_video(const std::string& frames_dir, const std::string& out_pat
   }();
   const std::string ffmpeg = find_on_path("ffmpeg");
   if (ffmpeg.empty()) {
+    if (video_through_script(frames_dir, out_path, fps, later, r)) return r;
     r.message = "video: ffmpeg was not found on the PATH, so no video.mp4; make it later with " + later;
     return r;
   }

@@ -1,5 +1,7 @@
 // DIR/video.mp4 from DIR/frames/frame_NNNNN.png, through ffmpeg where it is on the PATH
-// (H.264, yuv420p, even dimensions, +faststart: plays in a browser). Written as
+// (H.264, yuv420p, even dimensions, +faststart: plays in a browser); without ffmpeg through
+// tools/make-video.py of the source tree, which uses Python's OpenCV (its message names the
+// codec), where python3 is on the PATH and has cv2. Written as
 // video.mp4.partial and renamed, so a failed encode never leaves a complete-looking video.
 #pragma once
 

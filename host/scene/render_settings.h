@@ -6,6 +6,7 @@
 #include <glm/vec3.hpp>
 
 #include <optional>
+#include <string>
 
 namespace dfpbf {
 
@@ -23,6 +24,7 @@ struct RenderSettings {
   double speed_min = 0.0;              // the colour map's bottom (blue), m/s
   std::optional<double> speed_max;     // its top (red), m/s; absent ("auto"): sqrt(2 |g| H), H the container's height
   bool show_boundary = false;          // draw the container's boundary particles, in one colour
+  std::string style = "particles";     // "particles" (lit spheres by speed) or "water" (dfpbf run --style wins)
 };
 
 }  // namespace dfpbf

@@ -128,7 +128,7 @@ Section<RenderSettings> render_section() {
   Section<RenderSettings> s{
       section_info("render", "object", Need::optional,
                    "an object {\"camera\": {...}, \"fps\": number, \"speed_min\": number, \"speed_max\": number or "
-                   "\"auto\", \"show_boundary\": true or false}",
+                   "\"auto\", \"show_boundary\": true or false, \"style\": \"particles\" or \"water\"}",
                    "every key its default", "how `dfpbf run`'s frames look: camera, frame rate, colour range"),
       {}};
   Declare<RenderSettings> d(s);
@@ -155,6 +155,10 @@ Section<RenderSettings> render_section() {
   top.write = [](const RenderSettings& r) { return r.speed_max ? ordered_json(*r.speed_max) : ordered_json("auto"); };
   d.boolean("show_boundary", &RenderSettings::show_boundary,
             "draw the container's boundary particles (half-size spheres in one colour), as rigid bodies will be drawn");
+  d.choice("style", &RenderSettings::style, {"particles", "water"},
+           "how the fluid looks: `particles`, lit spheres coloured by speed, with the colour bar (for checking a "
+           "simulation); `water`, a smoothed water surface that reflects the sky, refracts and absorbs by depth "
+           "([rendering.md](rendering.md#the-water-style)). `dfpbf run --style` wins");
   finish(s, RenderSettings{});
   return s;
 }

@@ -1,0 +1,64 @@
+// The water style (render.style = "water"): screen-space fluid rendering on the particle
+// sprites, after van der Laan et al. 2009 and Truong & Yuksel 2018 (docs/rendering.md).
+//   1. background: the sky, the container's far walls and floor as tiles; the caller adds the
+//      rigid bodies' meshes and the body particles into the same framebuffer;
+//   2. thickness: every particle's chord, summed (additive), depth-tested against the scene;
+//   3. depth: the nearest particle sphere's view-space depth;
+//   4. smoothing: a separable bilateral filter over that depth, silhouettes kept;
+//   5. shading into the caller's framebuffer: normals from the smoothed depth, Fresnel
+//      reflection of the sky, refraction of the background, Beer-Lambert absorption, sun.
+// Needs the GL context current; no GL types here.
+#pragma once
+
+#include "render/camera.h"
+#include "render/water_look.h"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace dfpbf::render {
+
+// What the shading pass writes: the frame, or one of its terms (for the tests and for looking
+// at a frame that is wrong).
+enum class WaterView : int { shaded = 0, fresnel = 1, normal = 2, thickness = 3, depth = 4 };
+
+class WaterRenderer {
+ public:
+  WaterRenderer(int width, int height, WaterLook look = {});  // throws RenderError
+  ~WaterRenderer();
+  WaterRenderer(const WaterRenderer&) = delete;
+  WaterRenderer& operator=(const WaterRenderer&) = delete;
+
+  const WaterLook& look() const { return look_; }
+
+  // Binds the background framebuffer, clears it and draws the sky and, unless null, the
+  // container's inner walls and floor. It stays bound: draw what else lies behind the water.
+  void draw_background(const Camera& camera, const RenderBox* container);
+  // Binds the background framebuffer again (after a caller's pass that bound another).
+  void bind_background() const;
+  // Passes 2-5: the first `count` particles of `point_vao` (points.vert's layout), spheres of
+  // particle_radius * look().sphere_scale; the result goes into framebuffer `target_fbo`
+  // (colour, and depth through gl_FragDepth), which must be width x height.
+  void draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
+                  unsigned target_fbo, WaterView view = WaterView::shaded);
+
+  // The view-space depth (m) of the last draw_water, before or after smoothing, bottom row
+  // first; pixels without water hold no_water() or more.
+  void read_depth(bool smoothed, std::vector<float>& depth) const;
+  // The thickness (m of water) of the last draw_water, bottom row first.
+  void read_thickness(std::vector<float>& thickness) const;
+  static float no_water();
+
+ private:
+  // draw_water's passes, with the camera's matrices of the frame (kept in Gl).
+  void draw_spheres(unsigned point_vao, std::size_t count, float particle_radius);
+  void smooth_depth(float particle_radius);
+  void shade(unsigned target_fbo, WaterView view_kind);
+  struct Gl;
+  std::unique_ptr<Gl> gl_;
+  int width_, height_;
+  WaterLook look_;
+};
+
+}  // namespace dfpbf::render
