@@ -13,6 +13,7 @@ namespace dfpbf::render {
 namespace {
 
 constexpr float kTextGrey = 0.92f;
+constexpr float kDarkText = 0.08f;  // on the water style's light sky
 constexpr int kLabelChars = 5;  // "12.34"
 
 int text_width(const std::string& text);
@@ -143,7 +144,8 @@ std::vector<float> overlay_triangles(int width, int height, float speed_min, flo
   if (colour_bar) push_colour_bar(v, l, speed_min, speed_max);
   char t[48];
   std::snprintf(t, sizeof t, "t = %.2f s", time_s);
-  push_text(v, t, static_cast<float>(l.time_text.x0), static_cast<float>(l.time_text.y0), s, grey);
+  const Rgb dark{kDarkText, kDarkText, kDarkText};
+  push_text(v, t, static_cast<float>(l.time_text.x0), static_cast<float>(l.time_text.y0), s, colour_bar ? grey : dark);
   return v;
 }
 

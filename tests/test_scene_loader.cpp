@@ -450,7 +450,7 @@ TEST(SceneLoader, SourcePathIsThePathGiven) {
 TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
   const std::map<std::string, std::size_t> fluid = {
       {"dam_break_19k", 19305}, {"dam_break_35k", 34749}, {"dam_break_58k", 57915},
-      {"dam_break_73k", 73359}, {"dam_break_67k", 67081}, {"default", 8664},
+      {"dam_break_73k", 73359}, {"dam_break_67k", 67081}, {"default", 5605}, {"small_dam_break", 8664},
       {"resting_column", 245},
       {"wind_block_none", 59616}, {"wind_block_x18_z05", 59616}, {"wind_block_x15_z8", 59616}, {"wind_block_x10", 59616},
       {"tall_dam_break_19k", 19305}, {"tall_dam_break_35k", 34749}, {"tall_dam_break_58k", 57915},
@@ -461,7 +461,7 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
       {"lifebuoy_wind_x18_z05", 45696}, {"boat_in_wind", 27657}};
   const std::map<std::string, std::size_t> boundary = {
       {"dam_break_19k", 172802}, {"dam_break_35k", 172802}, {"dam_break_58k", 172802},
-      {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24802},
+      {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24002}, {"small_dam_break", 24802},
       {"resting_column", 2050},
       {"wind_block_none", 172496}, {"wind_block_x18_z05", 172496}, {"wind_block_x15_z8", 172496}, {"wind_block_x10", 172496},
       {"tall_dam_break_19k", 172802}, {"tall_dam_break_35k", 172802}, {"tall_dam_break_58k", 172802},

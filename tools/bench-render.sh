@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Times the renderer's whole frame path (particles into the GL buffer, draw, read-back, PNG on
 # the worker threads) through `dfpbf bench --render`, at 1920x1080 unless told otherwise, on
-#   default  scenes/default.json, 20 steps in (8,664 particles, the water moving)
+#   default  scenes/default.json, 20 steps in (the quick start's wind basin, 5,605 particles; before
+#            b1bd15c the 8,664-particle dam break that is now scenes/small_dam_break.json)
 #   1m       a synthetic 1M-particle set: the 73.4k dam break's box and block at r = 0.010638298 (just above 1/94)
 #            (about 1.0M fluid particles in their initial lattice), no steps (--render-only)
 # each also as CASE-water, the same in the water style (--style water; docs/rendering.md),

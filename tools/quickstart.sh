@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The quick start: installs the Debian packages, builds, and runs the default scene
-# (a small dam break) on the CPU backend into out/default/.
+# (wind waves in a small basin, drawn in the water style) on the CPU backend into out/default/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
