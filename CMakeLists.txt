@@ -79,6 +79,8 @@ target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 # and the step driver in host/engine/.
 add_library(dfpbf_engine STATIC
   host/engine/cpu_backend.cpp
+  host/engine/cpu_diffuse.cpp
+  host/engine/diffuse_params.cpp
   host/engine/counting_sort_grid_cpu.cpp
   host/engine/lattice_volume.cpp
   host/engine/simulation.cpp
@@ -102,6 +104,7 @@ if(DFPBF_HAVE_CUDA)
                                     cuda/solve_control.cu cuda/render_attributes.cu
                                     cuda/perlin_noise_device.cu cuda/body_impulse_sum.cu
                                     cuda/rigid_boundary_device.cu cuda/dfsph_device.cu
+                                    cuda/diffuse_device.cu cuda/cuda_backend_memory.cu
                                     cuda/bare_neighbour_timing.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)

@@ -14,6 +14,7 @@
 #include "cuda/counting_sort_grid.cuh"
 #include "cuda/device_solver.cuh"
 #include "cuda/dfsph_device.cuh"
+#include "cuda/diffuse_device.cuh"
 #include "cuda/launch_per_particle.cuh"
 #include "cuda/ordered_reduction.cuh"
 #include "cuda/phases/dfsph_phases.cuh"
@@ -309,6 +310,15 @@ class CudaBackend final : public Backend {
     copy_back(id_, n_, id, stream_);
   }
   void download_densities(std::vector<float>& rho) override { copy_back(density_, n_, rho, stream_); }
+  // After finish_step the state is x_, still in the order of the step's grid and rows.
+  void update_diffuse(const DiffuseParams& p) override {
+    if (fluid_offsets_.size() < n_ + 1 || n_ == 0) return;  // no step yet: no rows, no grid
+    Neighbourhood nb = neighbourhood();
+    nb.x = x_.data();
+    diffuse_.update(p, {nb, GridView{config_.grid, x_.data(), grid_.cell_start()}, v_.data(), id_.data(), n_}, launch_,
+                    stream_);
+  }
+  void download_diffuse(std::vector<DiffuseParticle>& d) override { diffuse_.download(d, stream_); }
   void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                 std::vector<uint32_t>& boundary_offsets,
                                 std::vector<uint32_t>& boundary_indices) override {
@@ -428,6 +438,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<float> carried_, multiplier_sum_;          // the warm start's (cpu_backend.h)
   DeviceBuffer<float> lambda_sum_, velocity_lambda_sum_;  // forces on bodies (cpu_backend.h)
   DfsphDevice dfsph_;                                     // DFSPH's solvers and warm-start sums
+  DiffuseDevice diffuse_;                                 // the water style's spray, foam and bubbles
   DeviceBuffer<Vec3> chebyshev_start_, chebyshev_before_last_;  // Chebyshev acceleration (cpu_backend.h)
   int chebyshev_k_ = 0;
   float chebyshev_weight_ = 1.0f;
@@ -566,7 +577,8 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
-                      bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes();
+                      bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes() +
+                      diffuse_.bytes();
   for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
                         &fluid_indices_, &boundary_indices_, &push_body_})
@@ -578,19 +590,6 @@ std::size_t CudaBackend::device_bytes() const {
 }
 
 }  // namespace
-
-std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, bool warm_start,
-                                      double neighbours, double boundary_neighbours) {
-  const double per_fluid = 4 * sizeof(Vec3)                        // x, x*, v, delta (also the gather's target)
-                           + 2 * sizeof(uint32_t)                  // id and its scratch
-                           + (warm_start ? 6 : 4) * sizeof(float)  // alpha, lambda, density, divergence (+ 2)
-                           + 3 * sizeof(uint32_t)                  // keys, rank, permutation
-                           + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
-                           + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
-  const double per_boundary = 3 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, to_surface, volume, body
-  const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
-  return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
-}
 
 std::unique_ptr<Backend> make_cuda_backend(const EngineConfig& config, const FluidState& fluid,
                                            const BoundarySet& boundary, const CudaTuning& tuning, int device) {

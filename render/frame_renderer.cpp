@@ -174,6 +174,11 @@ void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container,
   impl_->points.end_frame();
 }
 
+void FrameRenderer::set_diffuse_particles(const std::vector<float>& xyz_kind_life) {
+  impl_->context.make_current();
+  impl_->points.set_diffuse(xyz_kind_life);
+}
+
 bool FrameRenderer::read_water_layers(std::vector<float>* raw_depth, std::vector<float>* smoothed_depth,
                                       std::vector<float>* thickness) {
   impl_->context.make_current();

@@ -72,6 +72,9 @@ class FrameRenderer {
   void set_style(RenderStyle style) { style_ = style; }
   RenderStyle style() const { return style_; }
   void set_water_view(WaterView view) { water_view_ = view; }
+  // The water style's spray, foam and bubbles for the following draws: x, y, z and kind + life
+  // a particle (render/water_renderer.h, set_diffuse); empty: none.
+  void set_diffuse_particles(const std::vector<float>& xyz_kind_life);
   // The water style's layers of the last draw, bottom row first (null: not wanted): the
   // view-space depth before and after smoothing (no water: WaterRenderer::no_water() or more)
   // and the thickness, m. False, nothing read, when no frame was drawn in the water style.

@@ -292,6 +292,12 @@ void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count,
 
 const WaterRenderer* PointRenderer::water() const { return gl_->water.get(); }
 
+void PointRenderer::set_diffuse(const std::vector<float>& xyz_kind_life) {
+  Gl& g = *gl_;
+  if (!g.water) g.water = std::make_unique<WaterRenderer>(width_, height_);
+  g.water->set_diffuse(xyz_kind_life);
+}
+
 void PointRenderer::draw_container(const RenderBox& container) {
   Gl& g = *gl_;
   const Vec3& a = container.min;

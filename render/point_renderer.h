@@ -64,6 +64,8 @@ class PointRenderer {
             const std::function<void()>& draw_solids = {});
   // The water style's passes, made by the first draw in that style; null before.
   const WaterRenderer* water() const;
+  // The water style's spray, foam and bubbles (WaterRenderer::set_diffuse), for the next draws.
+  void set_diffuse(const std::vector<float>& xyz_kind_life);
 
   // Draws the overlay triangles (overlay_triangles(): x, y, r, g, b a vertex, pixels from the
   // top-left) over the last draw(), without depth test; counted in the draw's GPU time.

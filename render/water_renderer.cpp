@@ -67,9 +67,12 @@ struct WaterRenderer::Gl {
   GlProgram thickness{"water_thickness", shaders::points_vert, shaders::water_thickness_frag};
   GlProgram smooth{"water_smooth", shaders::fullscreen_vert, shaders::water_smooth_frag};
   GlProgram shade{"water_shade", shaders::fullscreen_vert, with_sky(shaders::water_shade_frag).c_str()};
+  GlProgram diffuse{"diffuse", shaders::diffuse_vert, shaders::diffuse_frag};
   GLuint scene_colour = 0, scene_depth = 0, raw_depth = 0, tmp_depth = 0, smooth_depth = 0, thickness_tex = 0;
   GLuint scene_fbo = 0, thickness_fbo = 0, depth_fbo = 0, tmp_fbo = 0, smooth_fbo = 0;
   GLuint empty_vao = 0, room_vao = 0, room_vbo = 0;
+  GLuint diffuse_vao = 0, diffuse_vbo = 0;
+  std::size_t diffuse_count = 0;
   glm::mat4 view{1.0f}, proj{1.0f};  // the frame's camera, set by draw_water
 };
 
@@ -99,6 +102,12 @@ WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(1);
+  glGenVertexArrays(1, &g.diffuse_vao);
+  glBindVertexArray(g.diffuse_vao);
+  glGenBuffers(1, &g.diffuse_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.diffuse_vbo);
+  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
   glBindVertexArray(0);
   check_gl("WaterRenderer set-up");
 }
@@ -107,11 +116,12 @@ WaterRenderer::~WaterRenderer() {
   const Gl& g = *gl_;
   const GLuint textures[] = {g.scene_colour, g.scene_depth, g.raw_depth, g.tmp_depth, g.smooth_depth, g.thickness_tex};
   const GLuint framebuffers[] = {g.scene_fbo, g.thickness_fbo, g.depth_fbo, g.tmp_fbo, g.smooth_fbo};
-  const GLuint vertex_arrays[] = {g.empty_vao, g.room_vao};
+  const GLuint vertex_arrays[] = {g.empty_vao, g.room_vao, g.diffuse_vao};
+  const GLuint buffers[] = {g.room_vbo, g.diffuse_vbo};
   glDeleteTextures(static_cast<GLsizei>(std::size(textures)), textures);
   glDeleteFramebuffers(static_cast<GLsizei>(std::size(framebuffers)), framebuffers);
   glDeleteVertexArrays(static_cast<GLsizei>(std::size(vertex_arrays)), vertex_arrays);
-  glDeleteBuffers(1, &g.room_vbo);
+  glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
 }
 
 float WaterRenderer::no_water() { return kNoWater; }
@@ -217,6 +227,7 @@ void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, std::si
   draw_spheres(point_vao, count, particle_radius);
   smooth_depth(particle_radius);
   shade(target_fbo, view_kind);
+  if (view_kind == WaterView::shaded) draw_diffuse(target_fbo, particle_radius);
   glBindVertexArray(0);
   glUseProgram(0);
   check_gl("WaterRenderer::draw_water");
@@ -321,6 +332,41 @@ void WaterRenderer::shade(unsigned target_fbo, WaterView view_kind) {
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDepthFunc(GL_LESS);
   glActiveTexture(GL_TEXTURE0);
+}
+
+void WaterRenderer::set_diffuse(const std::vector<float>& xyz_kind_life) {
+  Gl& g = *gl_;
+  g.diffuse_count = xyz_kind_life.size() / 4;
+  glBindBuffer(GL_ARRAY_BUFFER, g.diffuse_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.diffuse_count * 4 * sizeof(float)),
+               g.diffuse_count ? xyz_kind_life.data() : nullptr, GL_STREAM_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  check_gl("WaterRenderer::set_diffuse");
+}
+
+// Spray and foam over the shaded water: soft white discs of half a particle radius, blended,
+// depth-tested (not written) against the water and the background.
+void WaterRenderer::draw_diffuse(unsigned target_fbo, float particle_radius) {
+  Gl& g = *gl_;
+  if (g.diffuse_count == 0) return;
+  glBindFramebuffer(GL_FRAMEBUFFER, target_fbo);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  const GlProgram& p = g.diffuse;
+  glUseProgram(p.id());
+  glUniformMatrix4fv(p.uniform("u_view"), 1, GL_FALSE, glm::value_ptr(g.view));
+  glUniformMatrix4fv(p.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(g.proj));
+  glUniform1f(p.uniform("u_radius"), 0.5f * particle_radius);
+  glUniform1f(p.uniform("u_viewport_height"), static_cast<float>(height_));
+  glUniform1f(p.uniform("u_lift"), 3.0f * particle_radius * look_.sphere_scale);
+  glBindVertexArray(g.diffuse_vao);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(g.diffuse_count));
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
 }
 
 namespace {

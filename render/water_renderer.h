@@ -43,6 +43,11 @@ class WaterRenderer {
   void draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
                   unsigned target_fbo, WaterView view = WaterView::shaded);
 
+  // Spray, foam and bubbles drawn by the following draw_water calls, over the shaded water: 4
+  // floats a particle, x, y, z and kind + life (cuda/physics/diffuse_particles.cuh's kind as
+  // the integer part, the share of its lifetime left as the fraction); empty: none.
+  void set_diffuse(const std::vector<float>& xyz_kind_life);
+
   // The view-space depth (m) of the last draw_water, before or after smoothing, bottom row
   // first; pixels without water hold no_water() or more.
   void read_depth(bool smoothed, std::vector<float>& depth) const;
@@ -55,6 +60,7 @@ class WaterRenderer {
   void draw_spheres(unsigned point_vao, std::size_t count, float particle_radius);
   void smooth_depth(float particle_radius);
   void shade(unsigned target_fbo, WaterView view_kind);
+  void draw_diffuse(unsigned target_fbo, float particle_radius);
   struct Gl;
   std::unique_ptr<Gl> gl_;
   int width_, height_;

@@ -224,6 +224,34 @@ TEST(RenderWater, SplashInFrontKeepsItsOutline) {
   EXPECT_LE(slope, 8) << "pixels between the ball's and the layer's depth along one row";
 }
 
+TEST(RenderWater, SprayAndFoamShowWhiteAndBubblesDoNot) {
+  RENDERER_OR_SKIP(r, kW, kH);
+  std::vector<Vec3> p;
+  add_block(p, 0, 1, 0, 1, kDepth);
+  const Camera c = looking_at({0.5f, 0.5f, 2.0f}, {0.5f, 0.5001f, 0.0f});
+  const glm::mat4 vp = projection_matrix(c, kW, kH) * view_matrix(c);
+  auto pixel_of = [&](Vec3 q) {
+    const glm::vec4 clip = vp * glm::vec4(q.x, q.y, q.z, 1.0f);
+    const int col = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * kW);
+    const int row = static_cast<int>((clip.y / clip.w * 0.5f + 0.5f) * kH);
+    return row * kW + col;
+  };
+  const Vec3 foam{0.3f, 0.5f, kDepth + kR}, spray{0.7f, 0.5f, 0.5f}, bubble{0.5f, 0.3f, kDepth * 0.5f};
+  const WaterFrame before = draw_water(*r, p, kBox, c);
+  // x, y, z, kind + life: foam and spray with most of their lives left, a bubble too.
+  r->set_diffuse_particles({foam.x, foam.y, foam.z, 1.9f, spray.x, spray.y, spray.z, 0.9f,
+                            bubble.x, bubble.y, bubble.z, 2.9f});
+  const WaterFrame after = draw_water(*r, p, kBox, c);
+  r->set_diffuse_particles({});
+  for (const Vec3& q : {foam, spray}) {
+    const int k = pixel_of(q);
+    EXPECT_GT(luminance(after, k), luminance(before, k) + 0.2f) << "no white where a diffuse particle is";
+    EXPECT_GT(luminance(after, k), 0.6f);
+  }
+  EXPECT_NEAR(luminance(after, pixel_of(bubble)), luminance(before, pixel_of(bubble)), 0.02f)
+      << "bubbles lie under the surface and are not drawn";
+}
+
 #else
 
 TEST(RenderWater, NotBuilt) { GTEST_SKIP() << "built without the renderer (DFPBF_RENDER)"; }

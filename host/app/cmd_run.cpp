@@ -91,6 +91,7 @@ nlohmann::json run_summary(const PreparedRun& prepared, const StepTotals& t, con
           {"frames", f.frames},
           {"frame_timings", f.frames > 0 ? json("frames.csv") : json(nullptr)},
           {"frame_style", f.style.empty() ? json(nullptr) : json(f.style)},
+          {"most_diffuse_particles", f.diffuse_most >= 0 ? json(f.diffuse_most) : json(nullptr)},
           {"median_frame_sim_ms", fm.sim_ms},
           {"median_attributes_ms", fm.attributes_ms},
           {"median_render_ms", fm.render_ms},
@@ -125,6 +126,10 @@ void print_done(const Simulation& sim, const StepTotals& t, const FrameRunSummar
                 f.frames, out.path("frames").c_str(), out.path("frames.csv").c_str(), fm.sim_ms, fm.attributes_ms,
                 fm.render_ms, fm.readback_ms, fm.encode_ms);
     std::printf("  particles to GL: %s\n", f.sharing.c_str());
+    if (f.diffuse_most >= 0)
+      std::printf("  spray, foam and bubbles: at most %ld particles at once in the frames (cap %ld, "
+                  "render.foam_max_particles)\n",
+                  f.diffuse_most, f.diffuse_cap);
   }
   if (!video_line.empty()) std::printf("  %s\n", video_line.c_str());
 }

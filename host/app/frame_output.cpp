@@ -5,6 +5,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "engine/diffuse_params.h"
 #include "engine/point_conversion.h"
 
 #include <algorithm>
@@ -29,6 +30,8 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   fps_ = settings.fps > 0 ? settings.fps : look.fps;
   style_ = settings.style.empty() ? look.style : settings.style;
   renderer_->set_style(style_ == "water" ? render::RenderStyle::water : render::RenderStyle::particles);
+  diffuse_ = wants_diffuse_particles(scene, style_);
+  diffuse_params_ = make_diffuse_params(scene, 0.0, 0);
   box_.min = to_vec3(scene.container.min);
   box_.max = to_vec3(scene.container.max);
   radius_ = static_cast<float>(scene.particle_radius);
@@ -96,7 +99,30 @@ void FrameOutput::open(const std::string& frames_dir) {
   queue_ = std::make_unique<render::PngQueue>(static_cast<std::size_t>(workers + 2), workers);
 }
 
+void FrameOutput::advance_diffuse(Backend& b, double dt, long step) {
+  if (!diffuse_) return;
+  DiffuseParams p = diffuse_params_;
+  p.dt = static_cast<float>(dt);
+  p.step = static_cast<uint32_t>(step);
+  b.update_diffuse(p);
+}
+
 void FrameOutput::fill_buffer(Backend& b) {
+  if (diffuse_) {
+    b.download_diffuse(diffuse_particles_);
+    diffuse_most_ = std::max(diffuse_most_, static_cast<long>(diffuse_particles_.size()));
+    const float lifetime = diffuse_params_.lifetime;
+    diffuse_packed_.resize(4 * diffuse_particles_.size());
+    for (std::size_t k = 0; k < diffuse_particles_.size(); ++k) {
+      const DiffuseParticle& d = diffuse_particles_[k];
+      float* q = diffuse_packed_.data() + 4 * k;
+      q[0] = d.x.x;
+      q[1] = d.x.y;
+      q[2] = d.x.z;
+      q[3] = static_cast<float>(d.kind) + std::min(std::max(d.life / lifetime, 0.0f), 0.999f);
+    }
+    renderer_->set_diffuse_particles(diffuse_packed_);
+  }
   const std::size_t n = b.fluid_count();
   if (try_sharing_) {
     shared_ = renderer_->write_particles_from_cuda(n, [&](void* p) { return b.write_render_attributes(p, n); });

@@ -62,6 +62,12 @@ class FrameOutput {
   void hold_overlay_time(double t_s) { held_time_ = t_s; }
   // Where the rigid bodies' meshes are drawn from now on (their current poses).
   void set_body_poses(const RigidBodies& bodies);
+  // The water style's spray, foam and bubbles: one step of them after each finished step (the
+  // backend computes them; engine/diffuse_params.h), where the scene's frames have them.
+  void advance_diffuse(Backend& b, double dt, long step);
+  bool has_diffuse() const { return diffuse_; }
+  long diffuse_most() const { return diffuse_most_; }  // at once, in the frames so far
+  long diffuse_cap() const { return diffuse_params_.capacity; }
   // Renders every frame whose time is at or before t (the backend's state after step `step`).
   void catch_up(Backend& b, double t, long step);
   // Collects every frame still in the read-back buffers and writes every queued PNG.
@@ -90,6 +96,11 @@ class FrameOutput {
   float radius_ = 0.0f, speed_min_ = 0.0f, speed_max_ = 1.0f;
   double fps_ = 30.0;
   std::string style_;
+  bool diffuse_ = false;  // the frames carry spray, foam and bubbles
+  DiffuseParams diffuse_params_{};  // the scene's; dt and step set each step
+  std::vector<DiffuseParticle> diffuse_particles_;
+  std::vector<float> diffuse_packed_;
+  long diffuse_most_ = 0;
   bool try_sharing_ = false;
   bool shared_ = false;  // the last frame's particles came through CUDA-GL sharing
   std::vector<Vec3> x_, v_;

@@ -97,6 +97,7 @@ class RenderedFrames : public FrameObserver {
   }
   void on_step(Simulation& sim, const StepReport& r) override {
     output_->add_simulation_ms(r.ms_total);
+    output_->advance_diffuse(sim.backend(), r.dt, r.step);
     if (sim.bodies()) output_->set_body_poses(*sim.bodies());
     output_->catch_up(sim.backend(), sim.time(), r.step);
   }
@@ -109,6 +110,8 @@ class RenderedFrames : public FrameObserver {
     summary_.fps = output_->fps();
     summary_.sharing = output_->sharing_note();
     summary_.style = output_->style();
+    summary_.diffuse_most = output_->has_diffuse() ? output_->diffuse_most() : -1;
+    summary_.diffuse_cap = output_->diffuse_cap();
     summary_.timings = summarise_frame_timings(output_->timings());
   }
   // A run that stops early keeps every frame it started, and their timings as

@@ -27,6 +27,8 @@ struct FrameRunSummary {
   double fps = 0.0;     // frames a simulated second
   std::string sharing;  // how the particles reached the GL buffer
   std::string style;    // "particles" or "water"; empty without frames
+  long diffuse_most = -1;  // the most spray, foam and bubble particles at once; -1: the frames have none
+  long diffuse_cap = 0;
   FrameTimingSummary timings;
 };
 

@@ -6,6 +6,7 @@
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
+#include "cuda/physics/diffuse_particles.cuh"
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/rigid_pose.cuh"
 #include "cuda/physics/sph_kernel.cuh"
@@ -257,6 +258,11 @@ class Backend {
     (void)capacity;
     return false;
   }
+  // Diffuse particles (spray, foam, bubbles; cuda/physics/diffuse_particles.cuh), for the water
+  // style's frames: one step of them after a finished step (finish_step), from the fluid's state
+  // and neighbour rows; they never act on the fluid. download_diffuse copies them out.
+  virtual void update_diffuse(const DiffuseParams& p) = 0;
+  virtual void download_diffuse(std::vector<DiffuseParticle>& particles) = 0;
   // The step's neighbour sets (compressed rows, grid order), for the tests.
   virtual void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                         std::vector<uint32_t>& boundary_offsets,

@@ -271,6 +271,15 @@ std::vector<BodyImpulse> CpuBackend::take_body_impulses() {
   return out;
 }
 
+// After finish_step the state is x_ (still in the order of the step's grid and rows).
+void CpuBackend::update_diffuse(const DiffuseParams& p) {
+  if (fluid_offsets_.size() != fluid_count() + 1) return;  // no step yet: no rows, no grid
+  Neighbourhood nb = neighbourhood();
+  nb.x = x_.data();
+  const GridView grid{config_.grid, x_.data(), fluid_grid_.cell_start().data()};
+  diffuse_.update(p, nb, grid, v_.data(), id_.data(), fluid_count());
+}
+
 FinishResult CpuBackend::finish_step() {
   x_.swap(xp_);  // xp_ keeps its storage for the next predict, which overwrites it
   const float m = config_.domain_margin;

@@ -4,6 +4,7 @@
 
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/neighbourhood.cuh"
+#include "engine/cpu_diffuse.h"
 #include "engine/backend.h"
 #include "engine/counting_sort_grid_cpu.h"
 
@@ -63,6 +64,8 @@ class CpuBackend final : public Backend {
     boundary_offsets = boundary_offsets_;
     boundary_indices = boundary_indices_;
   }
+  void update_diffuse(const DiffuseParams& p) override;
+  void download_diffuse(std::vector<DiffuseParticle>& particles) override { particles = diffuse_.particles(); }
 
   // Direct access for the tests that feed the engine and the reference the same inputs.
   std::vector<Vec3>& positions() { return x_; }
@@ -84,6 +87,7 @@ class CpuBackend final : public Backend {
 
  private:
   Neighbourhood neighbourhood() const;
+  CpuDiffuse diffuse_;
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega);
   ParticleFault fault_at(uint32_t k, const std::vector<Vec3>& positions) const;
   template <class T>

@@ -1,6 +1,7 @@
 // How a scene's frames look: the scene file's optional "render" section (docs/scenes.md). Read
 // and validated by the scene loader with the rest of the scene; used only by the program's frame
-// output (host/app), never by the engine or the reference.
+// output (host/app) and, for the water style's foam, engine/diffuse_params.h, never by the
+// simulation or the reference.
 #pragma once
 
 #include <glm/vec3.hpp>
@@ -25,6 +26,11 @@ struct RenderSettings {
   std::optional<double> speed_max;     // its top (red), m/s; absent ("auto"): sqrt(2 |g| H), H the container's height
   bool show_boundary = false;          // draw the container's boundary particles, in one colour
   std::string style = "particles";     // "particles" (lit spheres by speed) or "water" (dfpbf run --style wins)
+  // The water style's spray, foam and bubbles (cuda/physics/diffuse_particles.cuh), which the
+  // backend computes for the frames (engine/diffuse_params.h): at most this many (0: none), each
+  // living between half of foam_lifetime and all of it.
+  int foam_max_particles = 50000;
+  double foam_lifetime = 2.0;  // s
 };
 
 }  // namespace dfpbf

@@ -159,6 +159,12 @@ Section<RenderSettings> render_section() {
            "how the fluid looks: `particles`, lit spheres coloured by speed, with the colour bar (for checking a "
            "simulation); `water`, a smoothed water surface that reflects the sky, refracts and absorbs by depth "
            "([rendering.md](rendering.md#the-water-style)). `dfpbf run --style` wins");
+  d.integer("foam_max_particles", &RenderSettings::foam_max_particles, 0, 100000000,
+            "an integer from 0 to 100000000",
+            "the water style's cap on spray, foam and bubble particles, generated where the water traps air, breaks "
+            "at a crest or moves fast ([rendering.md](rendering.md#foam-spray-and-bubbles)); 0: none");
+  d.number("foam_lifetime", &RenderSettings::foam_lifetime, positive(),
+           "seconds a spray, foam or bubble particle lives: between half of this and all of it");
   finish(s, RenderSettings{});
   return s;
 }

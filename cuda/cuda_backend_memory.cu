@@ -1,0 +1,24 @@
+// The CUDA backend's device memory estimate (host/engine/cuda_backend.h), which the scene
+// loader's size checks call before a backend exists.
+#include "engine/cuda_backend.h"
+
+#include "cuda/core/vec3.cuh"
+
+#include <cstdint>
+
+namespace dfpbf {
+
+std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, bool warm_start,
+                                      double neighbours, double boundary_neighbours) {
+  const double per_fluid = 4 * sizeof(Vec3)                        // x, x*, v, delta (also the gather's target)
+                           + 2 * sizeof(uint32_t)                  // id and its scratch
+                           + (warm_start ? 6 : 4) * sizeof(float)  // alpha, lambda, density, divergence (+ 2)
+                           + 3 * sizeof(uint32_t)                  // keys, rank, permutation
+                           + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
+                           + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
+  const double per_boundary = 3 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, to_surface, volume, body
+  const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
+  return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
+}
+
+}  // namespace dfpbf
