@@ -3,8 +3,9 @@
 # one) and compares what the physics decides: every metrics.csv column but the timings (ms_*),
 # and the final particle state (a VTK file of the last step), which must be the same bits.
 #   tools/compare-runs.sh OLD_BINARY NEW_BINARY [--backend cpu|cuda] [--steps N] [--out DIR]
-# Scenes: the quick-start default, the paper's 19k dam break with PBF, RPBF, DFPBF, rDFPBF and
-# pbf_equality, a warm-started run, a wind scene, and the two stress scenes. Exit 1 when any
+# Scenes: the small dam break (the quick start's scene before b1bd15c), the paper's 19k dam
+# break with PBF, RPBF, DFPBF, rDFPBF and pbf_equality, a warm-started run, a wind scene, and the
+# two stress scenes. Exit 1 when any
 # differs; one line a case either way.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +24,7 @@ done
 for b in "$old" "$new"; do [ -x "$b" ] || { echo "compare-runs: $b is not an executable" >&2; exit 2; }; done
 
 cases=(
-  "default|scenes/default.json|"
+  "small-dam-break|scenes/small_dam_break.json|"
   "dam19k-rdfpbf|scenes/dam_break_19k.json|"
   "dam19k-dfpbf|scenes/dam_break_19k.json|--method dfpbf"
   "dam19k-pbf|scenes/dam_break_19k.json|--method pbf"
