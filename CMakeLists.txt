@@ -81,7 +81,6 @@ add_library(dfpbf_engine STATIC
   host/engine/cpu_backend.cpp
   host/engine/cpu_diffuse.cpp
   host/engine/diffuse_params.cpp
-  host/engine/neighbour_rows_cpu.cpp
   host/engine/counting_sort_grid_cpu.cpp
   host/engine/lattice_volume.cpp
   host/engine/simulation.cpp

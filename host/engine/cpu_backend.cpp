@@ -89,8 +89,22 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   const uint32_t n = fluid_count();
   const GridView fluid{config_.grid, xp_.data(), fluid_grid_.cell_start().data()};
   const GridView boundary{config_.grid, boundary_.x.data(), boundary_.cell_start.data()};
-  rows_.build(fluid, boundary, n, config_.kernel.h2, fluid_offsets_, fluid_indices_, boundary_offsets_,
-              boundary_indices_);
+  const float h2 = config_.kernel.h2;
+  fluid_offsets_.resize(n + 1);
+  boundary_offsets_.resize(n + 1);
+  parallel_for(n + 1, CountNeighboursPhase{fluid, boundary, n, h2, fluid_offsets_.data(), boundary_offsets_.data()});
+  for (auto* offsets : {&fluid_offsets_, &boundary_offsets_}) {
+    uint32_t total = 0;
+    for (uint32_t& o : *offsets) {
+      const uint32_t c = o;
+      o = total;
+      total += c;
+    }
+  }
+  fluid_indices_.resize(fluid_offsets_[n]);
+  boundary_indices_.resize(boundary_offsets_[n]);
+  parallel_for(n, FillNeighboursPhase{fluid, boundary, h2, fluid_offsets_.data(), fluid_indices_.data(),
+                                      boundary_offsets_.data(), boundary_indices_.data()});
   return ParticleFault{};
 }
 

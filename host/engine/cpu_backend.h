@@ -5,7 +5,6 @@
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 #include "engine/cpu_diffuse.h"
-#include "engine/neighbour_rows_cpu.h"
 #include "engine/backend.h"
 #include "engine/counting_sort_grid_cpu.h"
 
@@ -89,7 +88,6 @@ class CpuBackend final : public Backend {
  private:
   Neighbourhood neighbourhood() const;
   CpuDiffuse diffuse_;
-  NeighbourRowsCpu rows_;
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega);
   ParticleFault fault_at(uint32_t k, const std::vector<Vec3>& positions) const;
   template <class T>
