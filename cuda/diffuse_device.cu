@@ -29,28 +29,29 @@ uint32_t DiffuseDevice::scan(DeviceBuffer<uint32_t>& a, uint32_t count, cudaStre
 
 void DiffuseDevice::update(const DiffuseParams& p, const DiffuseFluidView& f, const ParticleLauncher& launch,
                            cudaStream_t stream) {
-  // Move and classify the living, then keep the survivors in order (alive is scanned in place:
-  // the compaction reads the flags from the scan's differences).
-  alive_.grow(living_ + 1);
+  // Every buffer at its size for the whole update first: a reallocation (cudaFree) while a
+  // kernel that reads the old storage is still queued would be a use after free.
+  const uint32_t rows = std::max(living_, f.n) + 1;
+  alive_.grow(rows);
+  count_.grow(rows);
+  normal_.grow(std::max<uint32_t>(f.n, 1u));
+  scratch_.grow(std::max<uint32_t>(p.capacity, 1u));
+  d_.grow(std::max(std::max<uint32_t>(p.capacity, 1u), living_));
+  // Move and classify the living, then keep the survivors in order: count_ keeps the flags,
+  // alive_ becomes their scan (each survivor's slot).
   launch.each(living_ + 1, AdvanceDiffusePhase{f.grid, f.v, f.nb.kernel, p, d_.data(), alive_.data(), living_},
               "advance_diffuse");
-  count_.grow(living_ + 1);
   if (living_ > 0)
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(count_.data(), alive_.data(), (living_ + 1) * sizeof(uint32_t),
                                      cudaMemcpyDeviceToDevice, stream));
   const uint32_t survivors = living_ > 0 ? scan(alive_, living_, stream) : 0u;
-  scratch_.grow(std::max<uint32_t>(p.capacity, 1u));
   launch.each(living_, CompactDiffusePhase{d_.data(), count_.data(), alive_.data(), scratch_.data()}, "compact_diffuse");
-  d_.swap(scratch_);
-  d_.grow(std::max<uint32_t>(p.capacity, 1u));
+  d_.swap(scratch_);  // both hold the cap
 
   // Emit from the fluid, in fluid (grid) order, up to the cap.
-  normal_.grow(f.n);
   launch.each(f.n, SurfaceNormalPhase{f.nb, normal_.data()}, "surface_normal");
-  count_.grow(f.n + 1);
   launch.each(f.n + 1, EmissionCountPhase{f.nb, f.v, normal_.data(), f.id, p, count_.data(), f.n}, "emission_count");
   // count_ holds the counts; alive_ becomes their scan (first), so EmitPhase sees both.
-  alive_.grow(f.n + 1);
   DFPBF_CUDA_CHECK(cudaMemcpyAsync(alive_.data(), count_.data(), (f.n + 1) * sizeof(uint32_t), cudaMemcpyDeviceToDevice,
                                    stream));
   const uint32_t emitted = scan(alive_, f.n, stream);
