@@ -165,12 +165,14 @@ void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container,
   style.water = style_ == RenderStyle::water;
   style.water_view = water_view_;
   style.room = container;
+  style.water_speed_tint = water_speed_tint_;
   const Camera camera = camera_for(container);
   impl_->points.draw(camera, count, draw_container_ ? &container : nullptr, style,
                      [&] { impl_->meshes.draw(camera, width_, height_); });
   if (overlay_)
     impl_->points.draw_overlay(
-        overlay_triangles(width_, height_, speed_min_, speed_max, time_s_, style_ == RenderStyle::particles));
+        overlay_triangles(width_, height_, speed_min_, speed_max, time_s_,
+                          style_ == RenderStyle::particles || water_speed_tint_, style_ == RenderStyle::water));
   impl_->points.end_frame();
 }
 

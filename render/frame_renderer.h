@@ -72,6 +72,8 @@ class FrameRenderer {
   void set_style(RenderStyle style) { style_ = style; }
   RenderStyle style() const { return style_; }
   void set_water_view(WaterView view) { water_view_ = view; }
+  // The water style coloured by speed through the colour map, with the colour bar (default off).
+  void set_water_speed_tint(bool on) { water_speed_tint_ = on; }
   // The water style's spray, foam and bubbles for the following draws: x, y, z and kind + life
   // a particle (render/water_renderer.h, set_diffuse); empty: none.
   void set_diffuse_particles(const std::vector<float>& xyz_kind_life);
@@ -131,6 +133,7 @@ class FrameRenderer {
   bool overlay_ = true;
   RenderStyle style_ = RenderStyle::particles;
   WaterView water_view_ = WaterView::shaded;
+  bool water_speed_tint_ = false;
   double time_s_ = 0.0;
   float speed_min_ = 0.0f;
   float body_radius_ = 0.025f;

@@ -104,9 +104,8 @@ int overlay_label_x(const OverlayLayout& l) { return l.bar.x1 + 3 * l.scale; }
 namespace {
 
 // The colour bar with its ticks, labels and unit (the particle style's).
-void push_colour_bar(std::vector<float>& v, const OverlayLayout& l, float speed_min, float speed_max) {
+void push_colour_bar(std::vector<float>& v, const OverlayLayout& l, float speed_min, float speed_max, Rgb grey) {
   const int s = l.scale;
-  const Rgb grey{kTextGrey, kTextGrey, kTextGrey};
   // The bar, linear in speed: many thin bands so that the non-linear map is followed closely.
   const int bands = std::max(1, std::min(128, l.bar.y1 - l.bar.y0));
   const float h = static_cast<float>(l.bar.y1 - l.bar.y0);
@@ -134,18 +133,18 @@ void push_colour_bar(std::vector<float>& v, const OverlayLayout& l, float speed_
 }  // namespace
 
 std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s,
-                                     bool colour_bar) {
+                                     bool colour_bar, bool dark_text) {
   const OverlayLayout l = overlay_layout(width, height);
   const int s = l.scale;
-  const Rgb grey{kTextGrey, kTextGrey, kTextGrey};
+  const float g = dark_text ? kDarkText : kTextGrey;
+  const Rgb grey{g, g, g};
   std::vector<float> v;
   v.reserve(40000);
 
-  if (colour_bar) push_colour_bar(v, l, speed_min, speed_max);
+  if (colour_bar) push_colour_bar(v, l, speed_min, speed_max, grey);
   char t[48];
   std::snprintf(t, sizeof t, "t = %.2f s", time_s);
-  const Rgb dark{kDarkText, kDarkText, kDarkText};
-  push_text(v, t, static_cast<float>(l.time_text.x0), static_cast<float>(l.time_text.y0), s, colour_bar ? grey : dark);
+  push_text(v, t, static_cast<float>(l.time_text.x0), static_cast<float>(l.time_text.y0), s, grey);
   return v;
 }
 

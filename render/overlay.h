@@ -36,9 +36,9 @@ PixelRect overlay_tick_mark(const OverlayLayout& layout, int k);
 int overlay_label_x(const OverlayLayout& layout);
 
 // Triangles (x, y, r, g, b per vertex; pixels from the top-left) for a frame of width x height;
-// without the colour bar where the frame's colours are not speeds (the water style, whose sky
-// is light: the time is then written dark).
+// without the colour bar where the frame's colours are not speeds (the water style without its
+// speed tint); dark text over a light background (the water style's sky).
 std::vector<float> overlay_triangles(int width, int height, float speed_min, float speed_max, double time_s,
-                                     bool colour_bar = true);
+                                     bool colour_bar = true, bool dark_text = false);
 
 }  // namespace dfpbf::render

@@ -287,7 +287,8 @@ void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count,
     glDepthFunc(GL_LESS);
   }
   if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
-  g.water->draw_water(camera, g.point_vao, particle_count, style.radius, g.msaa_fbo, style.water_view);
+  g.water->draw_water(camera, g.point_vao, particle_count, style.radius, g.msaa_fbo, style.water_view,
+                      SpeedTint{style.water_speed_tint, style.speed_min, style.speed_max});
 }
 
 const WaterRenderer* PointRenderer::water() const { return gl_->water.get(); }

@@ -26,6 +26,7 @@ struct ParticleStyle {
   bool water = false;                    // the water style (render/water_renderer.h) instead of lit spheres
   WaterView water_view = WaterView::shaded;
   RenderBox room;                        // the water style's floor and walls (the container)
+  bool water_speed_tint = false;         // the water style coloured by speed (speed_min, speed_max)
 };
 
 class PointRenderer {

@@ -74,6 +74,7 @@ struct WaterRenderer::Gl {
   GLuint diffuse_vao = 0, diffuse_vbo = 0;
   std::size_t diffuse_count = 0;
   glm::mat4 view{1.0f}, proj{1.0f};  // the frame's camera, set by draw_water
+  SpeedTint tint;
 };
 
 WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
@@ -81,7 +82,7 @@ WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
   Gl& g = *gl_;
   g.scene_colour = make_texture(GL_RGBA8, width, height);
   g.scene_depth = make_texture(GL_DEPTH_COMPONENT24, width, height);
-  g.raw_depth = make_texture(GL_R32F, width, height);
+  g.raw_depth = make_texture(GL_RG32F, width, height);  // depth and speed
   g.tmp_depth = make_texture(GL_R32F, width, height);
   g.smooth_depth = make_texture(GL_R32F, width, height);
   g.thickness_tex = make_texture(GL_R32F, width, height);
@@ -220,7 +221,8 @@ void WaterRenderer::bind_background() const {
 }
 
 void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
-                               unsigned target_fbo, WaterView view_kind) {
+                               unsigned target_fbo, WaterView view_kind, SpeedTint tint) {
+  gl_->tint = tint;
   gl_->view = view_matrix(camera);
   gl_->proj = projection_matrix(camera, width_, height_);
   glViewport(0, 0, width_, height_);
@@ -270,7 +272,7 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   glDepthMask(GL_TRUE);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g.depth_fbo);
-  const float none[4] = {kNoWater, 0, 0, 0};
+  const float none[4] = {kNoWater, 0, 0, 0};  // no water, speed 0
   glClearBufferfv(GL_COLOR, 0, none);
   sprite_uniforms(g.depth);
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
@@ -319,6 +321,11 @@ void WaterRenderer::shade(unsigned target_fbo, WaterView view_kind) {
   bind_texture(1, g.scene_depth, s, "u_scene_depth");
   bind_texture(2, g.smooth_depth, s, "u_water_depth");
   bind_texture(3, g.thickness_tex, s, "u_thickness");
+  bind_texture(4, g.raw_depth, s, "u_raw_depth");
+  glUniform1i(s.uniform("u_speed_tint"), g.tint.on ? 1 : 0);
+  glUniform1f(s.uniform("u_speed_min"), g.tint.speed_min);
+  glUniform1f(s.uniform("u_speed_max"), g.tint.speed_max);
+  glUniform3fv(s.uniform("u_stops"), kColourStops, colour_stops()[0].data());
   const glm::mat3 view_to_world = glm::transpose(glm::mat3(view));
   glUniformMatrix4fv(s.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(proj));
   glUniformMatrix3fv(s.uniform("u_view_to_world"), 1, GL_FALSE, glm::value_ptr(view_to_world));

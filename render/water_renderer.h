@@ -11,6 +11,7 @@
 #pragma once
 
 #include "render/camera.h"
+#include "render/colour_map.h"
 #include "render/water_look.h"
 
 #include <cstddef>
@@ -22,6 +23,13 @@ namespace dfpbf::render {
 // What the shading pass writes: the frame, or one of its terms (for the tests and for looking
 // at a frame that is wrong).
 enum class WaterView : int { shaded = 0, fresnel = 1, normal = 2, thickness = 3, depth = 4 };
+
+// render.water_speed_tint: the water coloured by the nearest particle's speed through the
+// particle style's colour map (colour_map.h) over [speed_min, speed_max], instead of the sea.
+struct SpeedTint {
+  bool on = false;
+  float speed_min = 0.0f, speed_max = 1.0f;
+};
 
 class WaterRenderer {
  public:
@@ -41,7 +49,7 @@ class WaterRenderer {
   // particle_radius * look().sphere_scale; the result goes into framebuffer `target_fbo`
   // (colour, and depth through gl_FragDepth), which must be width x height.
   void draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
-                  unsigned target_fbo, WaterView view = WaterView::shaded);
+                  unsigned target_fbo, WaterView view = WaterView::shaded, SpeedTint tint = {});
 
   // Spray, foam and bubbles drawn by the following draw_water calls, over the shaded water: 4
   // floats a particle, x, y, z and kind + life (cuda/physics/diffuse_particles.cuh's kind as

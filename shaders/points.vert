@@ -19,6 +19,7 @@ uniform vec3 u_fixed_colour;
 
 out vec3 v_center_view;
 out vec3 v_colour;
+out float v_speed;  // for the water style's depth pass (water_depth.frag)
 
 vec3 ramp(float speed) {
   float span = u_speed_max - u_speed_min;
@@ -31,6 +32,7 @@ vec3 ramp(float speed) {
 void main() {
   vec4 p = u_view * vec4(a_position_speed.xyz, 1.0);
   v_center_view = p.xyz;
+  v_speed = a_position_speed.w;
   v_colour = u_fixed_colour_on ? u_fixed_colour : ramp(a_position_speed.w);
   gl_Position = u_proj * p;
   // The projected diameter r * P11 * H / w, with room for the perspective bulge.

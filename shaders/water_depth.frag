@@ -2,15 +2,17 @@
 // The water style's first pass: each particle a sphere of radius u_radius (render/water_look.h:
 // a little larger than the particle, so that a resting lattice closes into one sheet), the
 // view-space distance of its front surface written to an R32F target and its depth to the
-// depth buffer, so that the nearest sphere wins (van der Laan et al. 2009, section 3.1).
+// depth buffer, so that the nearest sphere wins (van der Laan et al. 2009, section 3.1); beside
+// it the particle's speed, for render.water_speed_tint.
 in vec3 v_center_view;
 in vec3 v_colour;
+in float v_speed;
 
 uniform mat4 u_proj;
 uniform float u_radius;
 uniform vec2 u_viewport;
 
-out float frag_depth;
+out vec2 frag_depth_speed;
 
 void main() {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
@@ -22,7 +24,7 @@ void main() {
   float t = b - sqrt(disc);
   if (t <= 0.0) discard;
   vec3 hit = t * d;
-  frag_depth = -hit.z;
+  frag_depth_speed = vec2(-hit.z, v_speed);
   vec4 clip = u_proj * vec4(hit, 1.0);
   gl_FragDepth = clip.z / clip.w * 0.5 + 0.5;
 }

@@ -22,6 +22,21 @@ uniform vec3 u_sea_colour;
 uniform vec3 u_absorption;         // sigma, 1/m a channel
 uniform float u_refraction;        // uv displacement per unit of normal and metre of water
 uniform int u_debug_view;
+// render.water_speed_tint: the water takes the particle style's speed colours (the nearest
+// particle's speed, from the depth pass) instead of the sea colour.
+uniform sampler2D u_raw_depth;     // r: unsmoothed depth, g: speed, m/s
+uniform bool u_speed_tint;
+uniform float u_speed_min;
+uniform float u_speed_max;
+uniform vec3 u_stops[4];
+
+vec3 speed_ramp(float speed) {
+  float span = u_speed_max - u_speed_min;
+  float t = (span > 0.0 && speed > u_speed_min) ? sqrt(min((speed - u_speed_min) / span, 1.0)) : 0.0;
+  float u = t * 3.0;
+  int i = min(int(u), 2);
+  return mix(u_stops[i], u_stops[i + 1], u - float(i));
+}
 
 out vec4 frag_colour;
 
@@ -65,7 +80,9 @@ void main() {
   vec2 refract_uv = clamp(v_uv - n.xy * u_refraction * min(thickness, 1.0), vec2(0.0), vec2(1.0));
   vec3 seen = texture(u_scene_colour, refract_uv).rgb;
   vec3 transmittance = exp(-u_absorption * thickness);
-  vec3 refracted = seen * transmittance + u_sea_colour * (1.0 - transmittance);
+  vec3 base = u_speed_tint ? speed_ramp(texture(u_raw_depth, v_uv).g) : u_sea_colour;
+  vec3 refracted = seen * transmittance + base * (1.0 - transmittance);
+  if (u_speed_tint) refracted = mix(refracted, base, 0.35);  // thin water shows its speed too
   vec3 colour = mix(refracted, reflected, fresnel);
   vec3 n_world = u_view_to_world * n;
   vec3 h = normalize(u_sun + u_view_to_world * v);

@@ -6,6 +6,7 @@
 // u_fill_inverse (s^3 / (4/3 pi u_radius^3)) takes out, so the result is metres of water.
 in vec3 v_center_view;
 in vec3 v_colour;
+in float v_speed;
 
 uniform mat4 u_proj;
 uniform float u_radius;

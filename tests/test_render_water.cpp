@@ -15,6 +15,7 @@
 #include <glm/mat4x4.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -250,6 +251,44 @@ TEST(RenderWater, SprayAndFoamShowWhiteAndBubblesDoNot) {
   }
   EXPECT_NEAR(luminance(after, pixel_of(bubble)), luminance(before, pixel_of(bubble)), 0.02f)
       << "bubbles lie under the surface and are not drawn";
+}
+
+// render.water_speed_tint: a still block and a moving one look alike in the sea colours and
+// take the colour map's ends (blue, red) with the tint.
+TEST(RenderWater, SpeedTintColoursTheWaterBySpeed) {
+  RENDERER_OR_SKIP(r, kW, kH);
+  std::vector<Vec3> p;
+  add_block(p, 0, 0.5f, 0, 1, kDepth);
+  const std::size_t still = p.size();
+  add_block(p, 0.5f, 1, 0, 1, kDepth);
+  std::vector<float> speed(p.size(), 0.0f);
+  for (std::size_t k = still; k < p.size(); ++k) speed[k] = 2.0f;
+  const Camera c = looking_at({0.5f, 0.5f, 2.0f}, {0.5f, 0.5001f, 0.0f});
+  r->set_style(RenderStyle::water);
+  r->set_water_view(WaterView::shaded);
+  r->set_camera(c);
+  r->set_overlay(false);
+  r->set_draw_container(false);
+  auto mean_rgb = [&](float x0, float x1) {
+    const std::vector<int> px = pixels_over(c, kDepth, x0, x1, 0.2f, 0.8f);
+    std::array<double, 3> m{0, 0, 0};
+    for (int k : px) {
+      const int row = k / kW, col = k % kW;
+      const auto q = dfpbf::test::pixel(*r, col, kH - 1 - row);
+      for (int i = 0; i < 3; ++i) m[i] += q[i] / px.size();
+    }
+    return m;
+  };
+  r->set_water_speed_tint(false);
+  r->render(p, speed, kBox, kR, 2.0f);
+  const auto a_still = mean_rgb(0.1f, 0.4f), a_moving = mean_rgb(0.6f, 0.9f);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a_still[i], a_moving[i], 0.03) << "channel " << i;
+  r->set_water_speed_tint(true);
+  r->render(p, speed, kBox, kR, 2.0f);
+  r->set_water_speed_tint(false);
+  const auto b_still = mean_rgb(0.1f, 0.4f), b_moving = mean_rgb(0.6f, 0.9f);
+  EXPECT_GT(b_moving[0], b_moving[2] + 0.1) << "fast water should be red";
+  EXPECT_GT(b_still[2], b_still[0] + 0.1) << "still water should be blue";
 }
 
 #else

@@ -52,6 +52,7 @@ class FrameOutput {
   float speed_max() const { return speed_max_; }
   double fps() const { return fps_; }
   const std::string& style() const { return style_; }
+  bool speed_tint() const { return speed_tint_; }  // the water style coloured by speed
 
   // Creates DIR (the frames folder); call once the output folder exists.
   void open(const std::string& frames_dir);
@@ -97,6 +98,7 @@ class FrameOutput {
   double fps_ = 30.0;
   std::string style_;
   bool diffuse_ = false;  // the frames carry spray, foam and bubbles
+  bool speed_tint_ = false;
   DiffuseParams diffuse_params_{};  // the scene's; dt and step set each step
   std::vector<DiffuseParticle> diffuse_particles_;
   std::vector<float> diffuse_packed_;

@@ -85,9 +85,11 @@ class RenderedFrames : public FrameObserver {
   FrameRunSummary summary() const override { return summary_; }
   // The style, and the speed colours where the style shows them.
   std::string look() const {
-    if (output_->style() == "water") return "water style";
+    if (output_->style() == "water" && !output_->speed_tint()) return "water style";
     char s[128];
-    std::snprintf(s, sizeof s, "particle style, colours %.2f to %.2f m/s", output_->speed_min(), output_->speed_max());
+    std::snprintf(s, sizeof s, "%s, colours %.2f to %.2f m/s",
+                  output_->style() == "water" ? "water style coloured by speed" : "particle style",
+                  output_->speed_min(), output_->speed_max());
     return s;
   }
 

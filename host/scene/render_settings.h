@@ -29,6 +29,7 @@ struct RenderSettings {
   // The water style's spray, foam and bubbles (cuda/physics/diffuse_particles.cuh), which the
   // backend computes for the frames (engine/diffuse_params.h): at most this many (0: none), each
   // living between half of foam_lifetime and all of it.
+  bool water_speed_tint = false;       // the water style coloured by speed (speed_min to speed_max), with the colour bar
   int foam_max_particles = 50000;
   double foam_lifetime = 2.0;  // s
 };

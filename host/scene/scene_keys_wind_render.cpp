@@ -159,6 +159,9 @@ Section<RenderSettings> render_section() {
            "how the fluid looks: `particles`, lit spheres coloured by speed, with the colour bar (for checking a "
            "simulation); `water`, a smoothed water surface that reflects the sky, refracts and absorbs by depth "
            "([rendering.md](rendering.md#the-water-style)). `dfpbf run --style` wins");
+  d.boolean("water_speed_tint", &RenderSettings::water_speed_tint,
+            "the water style's water coloured by speed through the particle style's colour map (`speed_min` to "
+            "`speed_max`), with its colour bar, instead of the sea colour");
   d.integer("foam_max_particles", &RenderSettings::foam_max_particles, 0, 100000000,
             "an integer from 0 to 100000000",
             "the water style's cap on spray, foam and bubble particles, generated where the water traps air, breaks "
