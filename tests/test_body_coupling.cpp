@@ -1,6 +1,7 @@
 // Two-way coupling, measured against physics (issue 17): Archimedes for a floating, a sinking and
 // a neutrally buoyant cube, and the momentum a body gives the fluid it pushes into.
 #include "body_test_support.h"
+#include "cuda_test_support.h"
 #include "engine_test_support.h"
 
 #include "engine/rigid_bodies.h"
@@ -8,11 +9,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <glm/glm.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace dfpbf {
 namespace {
@@ -22,12 +26,17 @@ constexpr double kR = 0.03;    // particle radius: the cube is 5 lattice spacing
 
 // The cube's faces half a lattice spacing off the fluid lattice's planes (x, y and z of the
 // lattice are 2r (k + 1)), so that the fluid around it starts one spacing from its layer, as a
-// resting fluid stands; bottom_z must be 2r k + r as well.
+// resting fluid stands; bottom_z must be 2r k + r as well. kSide and kPool are whole numbers of
+// spacings at every radius the tests use (0.03 down to 0.005).
 constexpr double kPool = 0.9;
-constexpr double kCubeCentreXY = 0.42;  // faces at 0.27 and 0.57
+constexpr double kCubeCentreXY = 0.42;  // faces at 0.27 and 0.57 at r = 0.03
 
-nlohmann::json cube(double density, double bottom_z, int seed = 1) {
-  return {{"name", "cube"}, {"mesh", "meshes/box.obj"}, {"position", {kCubeCentreXY, kCubeCentreXY, bottom_z}},
+// v moved to the nearest 2r k + r: half a lattice spacing off the fluid lattice's planes.
+double half_off_lattice(double v, double r) { return 2.0 * r * std::round((v - r) / (2.0 * r)) + r; }
+
+nlohmann::json cube(double density, double bottom_z, int seed = 1, double r = kR) {
+  const double centre = half_off_lattice(kCubeCentreXY - 0.5 * kSide, r) + 0.5 * kSide;
+  return {{"name", "cube"}, {"mesh", "meshes/box.obj"}, {"position", {centre, centre, half_off_lattice(bottom_z, r)}},
           {"scale", kSide}, {"dynamic", true}, {"density", density}, {"seed", seed}};
 }
 
@@ -37,14 +46,14 @@ nlohmann::json cube(double density, double bottom_z, int seed = 1) {
 // over the area around the cube, as this test first took, counts whole columns against a
 // continuous area: with 14 columns across the pool it came out 0.016-0.056 m above the surface
 // the particles show, and the share under it 0.566 where under the surface it is 0.39.)
-double water_level(const std::vector<glm::dvec3>& x, const glm::dvec3& centre) {
-  const double s = 2.0 * kR;
+double water_level(const std::vector<glm::dvec3>& x, const glm::dvec3& centre, double r) {
+  const double s = 2.0 * r;
   const int n = static_cast<int>(std::lround(kPool / s));
   std::vector<double> top(static_cast<std::size_t>(n * n), -1.0);
   for (const glm::dvec3& p : x) {
     const int i = std::clamp(static_cast<int>(std::lround(p.x / s)) - 1, 0, n - 1);
     const int j = std::clamp(static_cast<int>(std::lround(p.y / s)) - 1, 0, n - 1);
-    top[static_cast<std::size_t>(i * n + j)] = std::max(top[static_cast<std::size_t>(i * n + j)], p.z + kR);
+    top[static_cast<std::size_t>(i * n + j)] = std::max(top[static_cast<std::size_t>(i * n + j)], p.z + r);
   }
   const double away = 0.5 * kSide * std::sqrt(3.0) + s;
   double sum = 0.0;
@@ -89,14 +98,20 @@ struct Settled {
 // (docs/physics.md, step 4.7): with the clamp's first form, which gave a pushed particle the
 // velocity of its push, the water settled against the clamp, and the cube let go sank 0.18 m
 // before the water caught up. (Not measured again with today's clamp.)
-Simulation released_cube(const Scene& s, double settle) {
+// A backend of the kind named: "cpu" or "cuda".
+std::unique_ptr<Backend> backend_of(const std::string& kind, const Scene& s, const InitialState& st) {
+  if (kind == "cuda") return test::make_gpu(s, st);
+  return test::make_cpu_backend(s, st);
+}
+
+Simulation released_cube(const Scene& s, double settle, const std::string& backend) {
   InitialState st = sample_scene(s);
   if (settle > 0.0) {
     Scene held = s;
     held.bodies[0].dynamic = false;
     InitialState held_state = sample_scene(held);
     held_state.boundary_to_surface.clear();
-    Simulation pre(held, test::make_cpu_backend(held, held_state));
+    Simulation pre(held, backend_of(backend, held, held_state));
     pre.attach_bodies(held_state);
     for (long n = 0; n < std::lround(settle / s.time.dt); ++n) pre.step();
     std::vector<Vec3> x, v;
@@ -107,16 +122,16 @@ Simulation released_cube(const Scene& s, double settle) {
       st.fluid_velocities[id[k]] = glm::dvec3(v[k].x, v[k].y, v[k].z);
     }
   }
-  Simulation sim(s, test::make_cpu_backend(s, st));
+  Simulation sim(s, backend_of(backend, s, st));
   sim.attach_bodies(st);
   return sim;
 }
 
 Settled run_cube(double density, double start_bottom, double depth, double height, double seconds,
-                 double settle = 0.0, int seed = 1) {
+                 double settle = 0.0, int seed = 1, double r = kR, const std::string& backend = "cpu") {
   const Scene s =
-      test::parse_in_scenes(test::pool_with_body(kPool, height, depth, kR, cube(density, start_bottom, seed)));
-  Simulation sim = released_cube(s, settle);
+      test::parse_in_scenes(test::pool_with_body(kPool, height, depth, r, cube(density, start_bottom, seed, r)));
+  Simulation sim = released_cube(s, settle, backend);
   const RigidBodies& bodies = *sim.bodies();
   const long steps = static_cast<long>(std::lround(seconds / s.time.dt));
   const long from = steps - static_cast<long>(std::lround(1.0 / s.time.dt));
@@ -132,33 +147,35 @@ Settled run_cube(double density, double start_bottom, double depth, double heigh
     if (n <= from) continue;
     sim.backend().download(x, v, id);
     out.mean_bottom += bottom;
-    out.mean_share += submerged_share(bodies, water_level(test::to_dvec3s(x), bodies.state(0).centre));
+    out.mean_share += submerged_share(bodies, water_level(test::to_dvec3s(x), bodies.state(0).centre, r));
     out.mean_force_z += sim.body_forces().at(1).force[2];
   }
   const double k = static_cast<double>(steps - from);
   out.mean_share /= k, out.mean_bottom /= k, out.mean_force_z /= k;
   out.speed = glm::length(bodies.state(0).velocity);
   out.roll_pitch_yaw = roll_pitch_yaw_degrees(bodies.state(0).orientation);
-  std::printf("cube of %g kg/m^3 over the last second: %.4f of its volume under water, bottom at %.4f m (start %.4f, "
+  std::printf("r = %g, %zu fluid particles: cube of %g kg/m^3 over the last second: %.4f of its volume under water, bottom at %.4f m (start %.4f, "
               "lowest %.4f), fluid force %.4f of its weight, speed %.4f m/s at the end\n",
-              density, out.mean_share, out.mean_bottom, start_bottom, out.lowest_bottom, out.mean_force_z / out.weight,
+              r, x.size(), density, out.mean_share, out.mean_bottom, start_bottom, out.lowest_bottom, out.mean_force_z / out.weight,
               out.speed);
   return out;
 }
 
 // Half its density: half its volume under water. (Archimedes fixes the volume; a cube of specific
 // gravity 0.5 is unstable face down, its metacentre below its centre of mass, and rolls towards
-// floating on an edge, so its draft is not half its height.) Issue 17 asks for 5 %: NOT MET.
-// Measured at this resolution (the cube 10 r on a side, the layer 0.65 r inside the mesh), under
-// the free surface the particles show: 0.409-0.422 for sampling seeds 1-4, 0.415 on average, the
-// fluid carrying the cube's weight within 0.5 %. The cause (bench/RESULTS.md, "Issue 17, third
-// part"): a wet face takes about rho g (d + e) with e = 0.7-0.9 r over the hydrostatic pressure at
-// its depth d below that surface, on a fully wet body the top face's e cancels the bottom's (a
-// cube held under water takes 0.98-1.02 rho g V), a floating body keeps e's lift, rho g A e. The
-// inset that makes the submerged force right is what makes e so large (at an inset of r, e is
-// about zero and the submerged force 15 % short). So the test holds the four seeds' mean to the
-// measured 0.415 within its seed-to-seed spread and a margin: 0.37-0.55, which fails on a cube
-// that sinks, rides on the surface or rolls to a pose of another volume.
+// floating on an edge, so its draft is not half its height.) Issue 17 asks for 5 %: not at this
+// resolution. The error is first order in r (the next tests): 5.8 % at 30 r a side, within 5 %
+// from about 40 r (the GPU test below). Measured here (the cube 10 r on a side, the layer 0.65 r
+// inside the mesh), under the free surface the particles show: 0.409-0.422 for sampling seeds
+// 1-4, 0.415 on average, the fluid carrying the cube's weight within 0.5 %. The cause
+// (bench/RESULTS.md, "Issue 17, third part"): a wet face takes about rho g (d + e) with
+// e = 0.7-0.9 r over the hydrostatic pressure at its depth d below that surface, on a fully wet
+// body the top face's e cancels the bottom's (a cube held under water takes 0.98-1.02 rho g V), a
+// floating body keeps e's lift, rho g A e. The inset that makes the submerged force right is what
+// makes e so large (at an inset of r, e is about zero and the submerged force 15 % short). So the
+// test holds the four seeds' mean to the measured 0.415 within its seed-to-seed spread and a
+// margin: 0.37-0.55, which fails on a cube that sinks, rides on the surface or rolls to a pose of
+// another volume.
 TEST(BodyCoupling, ACubeOfHalfTheWatersDensityFloatsHalfUnderWater) {
   const double depth = 0.45;
   double share = 0.0;
@@ -171,6 +188,70 @@ TEST(BodyCoupling, ACubeOfHalfTheWatersDensityFloatsHalfUnderWater) {
   std::printf("mean share under water over %d sampling seeds: %.4f\n", seeds, share);
   EXPECT_GT(share, 0.37);
   EXPECT_LT(share, 0.55);
+}
+
+// The floating cube's error is one of resolution: its share under water moves towards half as the
+// radius shrinks, the gap about halving with r (first order in r over the cube's side, as a
+// constant excess depth e of 0.7-0.9 r on the wet face predicts, above). Measured (seed 1, CPU):
+// 0.419 at r = 0.03 (10 r a side), 0.454 at r = 0.015 (20 r), a gap of 0.57 times the first;
+// 0.471 at r = 0.01 (30 r).
+// The test asks for at most 0.7 times and no overshoot past half by more than 5 %.
+TEST(BodyCoupling, TheFloatingCubesErrorShrinksWithTheRadius) {
+  const Settled coarse = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, 1, 0.03);
+  const Settled fine = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, 1, 0.015);
+  const double gap_coarse = std::abs(coarse.mean_share - 0.5), gap_fine = std::abs(fine.mean_share - 0.5);
+  std::printf("share %.4f at r = 0.03, %.4f at r = 0.015: the gap to half %.3f times the first\n",
+              coarse.mean_share, fine.mean_share, gap_fine / gap_coarse);
+  EXPECT_LT(gap_fine, 0.7 * gap_coarse);
+  EXPECT_LT(fine.mean_share, 0.525);
+  EXPECT_NEAR(fine.mean_force_z, fine.weight, 0.05 * fine.weight);
+}
+
+// Issue 17's 5 % on the GPU, where the resolution it needs is cheap: at r = 0.006 the cube is 50 r
+// on a side and the gap the first-order error predicts (0.88 r over the side, from the CPU's
+// 10 r-30 r runs) 3.5 % of half. Two sampling seeds, each held to 5 %.
+TEST(Cuda, ABodyCubeOfHalfTheWatersDensityFloatsWithinFivePercentOfHalfAtFiftyRadiiASide) {
+  REQUIRE_GPU();
+  for (int seed = 1; seed <= 2; ++seed) {
+    const Settled s = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, seed, 0.006, "cuda");
+    EXPECT_NEAR(s.mean_share, 0.5, 0.05 * 0.5) << "seed " << seed;
+    EXPECT_NEAR(s.mean_force_z, s.weight, 0.05 * s.weight) << "seed " << seed;
+  }
+}
+
+// The radii of DFPBF_ARCHIMEDES_RADII (comma-separated); each must divide 0.15 m, so that the cube
+// and the pool are whole spacings.
+std::vector<double> archimedes_radii() {
+  std::vector<double> radii;
+  const char* asked = std::getenv("DFPBF_ARCHIMEDES_RADII");
+  const std::string list = asked ? asked : "";
+  for (std::size_t at = 0; at < list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    radii.push_back(std::stod(list.substr(at, comma - at)));
+    at = comma + 1;
+  }
+  return radii;
+}
+
+// The floating cube at the radii DFPBF_ARCHIMEDES_RADII names (e.g. "0.01,0.0075") on the backend
+// DFPBF_ARCHIMEDES_BACKEND names (cpu, the default, or cuda), one sampling seed each: how its share
+// under water moves with resolution (bench/RESULTS.md, "Issue 17, the floating cube against
+// resolution"). Skipped when no radius is set: at r = 0.0075 it is 90k particles, many minutes a
+// radius on two cores.
+TEST(BodyCoupling, FloatingCubeAtTheRadiiAsked) {
+  const std::vector<double> radii = archimedes_radii();
+  if (radii.empty()) GTEST_SKIP() << "set DFPBF_ARCHIMEDES_RADII to measure";
+  const char* b = std::getenv("DFPBF_ARCHIMEDES_BACKEND");
+  const std::string backend = b && *b ? b : "cpu";
+  if (backend == "cuda") REQUIRE_GPU();
+  for (double r : radii) {
+    const double spacings = 0.5 * kSide / r;  // the cube's side in spacings of 2r
+    ASSERT_NEAR(spacings, std::round(spacings), 1e-9) << "r = " << r << " does not divide 0.15 m into whole spacings";
+    const Settled s = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, 1, r, backend);
+    std::printf("%s, r = %g: the cube %g r on a side, share %.4f, %.1f %% from half\n", backend.c_str(), r, kSide / r,
+                s.mean_share, 100.0 * std::abs(s.mean_share - 0.5) / 0.5);
+    EXPECT_NEAR(s.mean_force_z, s.weight, 0.05 * s.weight);
+  }
 }
 
 // Twice the water's density: it sinks and rests on the floor, inside the box.

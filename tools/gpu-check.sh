@@ -339,6 +339,11 @@ if has bodies; then
   grep -E '^\[  FAILED|Failure' -A3 "$OUT/bodies/gpu-tests.log" | head -20
   (cd $BUILD && DFPBF_BODY_SCENES=cuda:shipped timeout 240 ./tests/dfpbf_tests --gtest_filter='BodyScenes.*' >"$OUT/bodies/scenes.log" 2>&1)
   note "body scenes (shipped r, cuda): $(grep -E 'inside a body' "$OUT/bodies/scenes.log" | tr '\n' ';')"
+  # The floating cube against resolution (bench/RESULTS.md, "Issue 17, the floating cube against
+  # resolution"): its share under water at 10 r to 60 r a side.
+  (cd $BUILD && DFPBF_ARCHIMEDES_BACKEND=cuda DFPBF_ARCHIMEDES_RADII=0.03,0.015,0.01,0.0075,0.006,0.005 timeout 240 \
+    ./tests/dfpbf_tests --gtest_filter='BodyCoupling.FloatingCubeAtTheRadiiAsked' >"$OUT/bodies/archimedes.log" 2>&1)
+  note "floating cube against r (cuda): $(grep -E 'from half' "$OUT/bodies/archimedes.log" | tr '\n' ';')"
   compute-sanitizer --tool memcheck --error-exitcode 3 $BIN run scenes/lifebuoy_wind_x18_z05.json --backend cuda \
     --no-frames --quiet --steps 20 --out "$OUT/bodies/memcheck" >"$OUT/bodies/memcheck.log" 2>&1
   note "memcheck lifebuoy 20 steps: rc $? $(grep -E 'ERROR SUMMARY' "$OUT/bodies/memcheck.log" | head -1)"
