@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 using namespace dfpbf;
@@ -118,7 +119,9 @@ TEST(DiffuseParticles, CapAndLifetimeHold) {
     sim.backend().download_diffuse(d);
     most = std::max(most, d.size());
     for (const DiffuseParticle& q : d) ASSERT_LE(q.life, 0.1f) << "step " << k;
-    if (k == 150 + 20) EXPECT_EQ(d.size(), 0u) << "diffuse particles outlived their lifetime";
+    if (k == 150 + 20) {
+      EXPECT_EQ(d.size(), 0u) << "diffuse particles outlived their lifetime";
+    }
   }
   EXPECT_GT(most, 0u);
 }
@@ -129,9 +132,8 @@ TEST(DiffuseParticles, RunsRepeatBitForBit) {
   ASSERT_EQ(a.last.size(), b.last.size());
   ASSERT_GT(a.last.size(), 0u);
   for (std::size_t k = 0; k < a.last.size(); ++k) {
-    EXPECT_EQ(a.last[k].x.x, b.last[k].x.x);
-    EXPECT_EQ(a.last[k].x.z, b.last[k].x.z);
-    EXPECT_EQ(a.last[k].kind, b.last[k].kind);
+    // Every field, bit for bit: position, velocity, life and kind.
+    EXPECT_EQ(std::memcmp(&a.last[k], &b.last[k], sizeof(DiffuseParticle)), 0) << "diffuse particle " << k;
   }
 }
 
