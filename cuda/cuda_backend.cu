@@ -468,7 +468,7 @@ void CudaBackend::check_fits(std::size_t boundary_particles) const {
   std::size_t free_b = 0, total_b = 0;
   DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
   const std::size_t need = cuda_backend_bytes_needed(n_, boundary_particles, config_.grid.cell_count(),
-                                                     config_.warm_start > 0.0f);
+                                                     config_.warm_start > 0.0f, config_.chebyshev_rho > 0.0f);
   if (need > free_b) {
     throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
                              " MiB of device memory and " + device_name_ + " has " + std::to_string(free_b >> 20) +
@@ -578,8 +578,9 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
                       bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes() +
-                      diffuse_.bytes();
-  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_}) total += b->bytes();
+                      diffuse_.bytes() + dfsph_.bytes();
+  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_,
+                        &chebyshev_start_, &chebyshev_before_last_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
                         &fluid_indices_, &boundary_indices_, &push_body_})
     total += b->bytes();

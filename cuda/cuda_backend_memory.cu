@@ -9,10 +9,11 @@
 namespace dfpbf {
 
 std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, bool warm_start,
-                                      double neighbours, double boundary_neighbours) {
+                                      bool chebyshev, double neighbours, double boundary_neighbours) {
   const double per_fluid = 4 * sizeof(Vec3)                        // x, x*, v, delta (also the gather's target)
                            + 2 * sizeof(uint32_t)                  // id and its scratch
                            + (warm_start ? 6 : 4) * sizeof(float)  // alpha, lambda, density, divergence (+ 2)
+                           + (chebyshev ? 2 : 0) * sizeof(Vec3)    // the sweep's start and the iterate before last
                            + 3 * sizeof(uint32_t)                  // keys, rank, permutation
                            + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
                            + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);

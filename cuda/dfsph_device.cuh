@@ -41,6 +41,7 @@ class DfsphDevice {
   // Each solver's summed multipliers, zero until it first runs; the backend reorders them with the
   // grid sort (those of size n).
   std::array<DeviceBuffer<float>, 2>& sums() { return sums_; }
+  std::size_t bytes() const { return sums_[0].bytes() + sums_[1].bytes(); }
   void start(const DfsphDeviceArrays& a, bool density, float dt, float carry, float omega,
              const ParticleLauncher& launch, cudaStream_t stream);
   DfsphDeviceResult solve(const DfsphDeviceArrays& a, bool density, float dt, float omega, const StopRule& rule,
