@@ -275,6 +275,7 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   const float none[4] = {kNoWater, 0, 0, 0};  // no water, speed 0
   glClearBufferfv(GL_COLOR, 0, none);
   sprite_uniforms(g.depth);
+  glUniform1i(g.depth.uniform("u_sprite_at_front"), 1);
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
 }
 

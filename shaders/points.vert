@@ -16,6 +16,11 @@ uniform float u_speed_max;
 uniform vec3 u_stops[4];
 uniform bool u_fixed_colour_on;
 uniform vec3 u_fixed_colour;
+// The water style's depth pass sets it: the sprite drawn at its sphere's nearest depth, c.z + r,
+// on the ray through its centre (the same place on the screen), so that every depth its fragment
+// shader writes lies behind the sprite's and it may declare depth_greater, which lets the depth
+// test reject hidden spheres before their fragments run. Off (the default): at the centre.
+uniform bool u_sprite_at_front;
 
 out vec3 v_center_view;
 out vec3 v_colour;
@@ -34,7 +39,9 @@ void main() {
   v_center_view = p.xyz;
   v_speed = a_position_speed.w;
   v_colour = u_fixed_colour_on ? u_fixed_colour : ramp(a_position_speed.w);
-  gl_Position = u_proj * p;
+  vec3 q = p.xyz;
+  if (u_sprite_at_front && p.z < -u_radius) q *= (p.z + u_radius) / p.z;
+  gl_Position = u_proj * vec4(q, 1.0);
   // The projected diameter r * P11 * H / w, with room for the perspective bulge.
   float w = max(gl_Position.w, 1e-6);
   gl_PointSize = clamp(1.3 * u_radius * u_proj[1][1] * u_viewport_height / w + 2.0, 1.0, 511.0);

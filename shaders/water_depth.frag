@@ -13,6 +13,9 @@ uniform float u_radius;
 uniform vec2 u_viewport;
 
 out vec2 frag_depth_speed;
+// The sprite stands at the sphere's nearest depth (points.vert, u_sprite_at_front), so the hit
+// is never in front of it: the depth test may run before this shader.
+layout(depth_greater) out float gl_FragDepth;
 
 void main() {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
