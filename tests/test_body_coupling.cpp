@@ -154,28 +154,29 @@ Settled run_cube(double density, double start_bottom, double depth, double heigh
   out.mean_share /= k, out.mean_bottom /= k, out.mean_force_z /= k;
   out.speed = glm::length(bodies.state(0).velocity);
   out.roll_pitch_yaw = roll_pitch_yaw_degrees(bodies.state(0).orientation);
-  std::printf("r = %g, %zu fluid particles: cube of %g kg/m^3 over the last second: %.4f of its volume under water, bottom at %.4f m (start %.4f, "
-              "lowest %.4f), fluid force %.4f of its weight, speed %.4f m/s at the end\n",
-              r, x.size(), density, out.mean_share, out.mean_bottom, start_bottom, out.lowest_bottom, out.mean_force_z / out.weight,
-              out.speed);
+  std::printf("r = %g, %zu fluid particles: cube of %g kg/m^3 over the last second: %.4f of its volume under "
+              "water, bottom at %.4f m (start %.4f, lowest %.4f), fluid force %.4f of its weight, speed %.4f m/s at "
+              "the end\n",
+              r, x.size(), density, out.mean_share, out.mean_bottom, start_bottom, out.lowest_bottom,
+              out.mean_force_z / out.weight, out.speed);
   return out;
 }
 
 // Half its density: half its volume under water. (Archimedes fixes the volume; a cube of specific
 // gravity 0.5 is unstable face down, its metacentre below its centre of mass, and rolls towards
 // floating on an edge, so its draft is not half its height.) Issue 17 asks for 5 %: not at this
-// resolution. The error is first order in r (the next tests): 5.8 % at 30 r a side, within 5 %
-// from about 40 r (the GPU test below). Measured here (the cube 10 r on a side, the layer 0.65 r
-// inside the mesh), under the free surface the particles show: 0.409-0.422 for sampling seeds
-// 1-4, 0.415 on average, the fluid carrying the cube's weight within 0.5 %. The cause
-// (bench/RESULTS.md, "Issue 17, third part"): a wet face takes about rho g (d + e) with
-// e = 0.7-0.9 r over the hydrostatic pressure at its depth d below that surface, on a fully wet
-// body the top face's e cancels the bottom's (a cube held under water takes 0.98-1.02 rho g V), a
-// floating body keeps e's lift, rho g A e. The inset that makes the submerged force right is what
-// makes e so large (at an inset of r, e is about zero and the submerged force 15 % short). So the
-// test holds the four seeds' mean to the measured 0.415 within its seed-to-seed spread and a
-// margin: 0.37-0.55, which fails on a cube that sinks, rides on the surface or rolls to a pose of
-// another volume.
+// resolution. The error shrinks with r (the next tests): 9.3, 5.8 and 5.3 % at 20, 30 and 40 r
+// a side on the CPU; the GPU test below asks for 5 % at 60 r. Measured here (the cube 10 r on a
+// side, the layer 0.65 r inside the mesh), under the free surface the particles show:
+// 0.409-0.422 for sampling seeds 1-4, 0.415 on average, the fluid carrying the cube's weight
+// within 0.5 %. The cause (bench/RESULTS.md, "Issue 17, third part"): a wet face takes about
+// rho g (d + e) with e = 0.7-0.9 r over the hydrostatic pressure at its depth d below that
+// surface, on a fully wet body the top face's e cancels the bottom's (a cube held under water
+// takes 0.98-1.02 rho g V), a floating body keeps e's lift, rho g A e. The inset that makes the
+// submerged force right is what makes e so large (at an inset of r, e is about zero and the
+// submerged force 15 % short). So the test holds the four seeds' mean to the measured 0.415
+// within its seed-to-seed spread and a margin: 0.37-0.55, which fails on a cube that sinks,
+// rides on the surface or rolls to a pose of another volume.
 TEST(BodyCoupling, ACubeOfHalfTheWatersDensityFloatsHalfUnderWater) {
   const double depth = 0.45;
   double share = 0.0;
@@ -191,10 +192,11 @@ TEST(BodyCoupling, ACubeOfHalfTheWatersDensityFloatsHalfUnderWater) {
 }
 
 // The floating cube's error is one of resolution: its share under water moves towards half as the
-// radius shrinks, the gap about halving with r (first order in r over the cube's side, as a
-// constant excess depth e of 0.7-0.9 r on the wet face predicts, above). Measured (seed 1, CPU):
-// 0.419 at r = 0.03 (10 r a side), 0.454 at r = 0.015 (20 r), a gap of 0.57 times the first;
-// 0.471 at r = 0.01 (30 r).
+// radius shrinks, the gap about halving with r from 10 r to 20 r a side (first order in r over the
+// cube's side, as a constant excess depth e of 0.7-0.9 r on the wet face predicts, above), more
+// slowly beyond. Measured (seed 1, CPU, 3 s): 0.419 at r = 0.03 (10 r a side), 0.454 at
+// r = 0.015 (20 r), a gap of 0.57 times the first; 0.471 at r = 0.01 (30 r), 0.474 at
+// r = 0.0075 (40 r).
 // The test asks for at most 0.7 times and no overshoot past half by more than 5 %.
 TEST(BodyCoupling, TheFloatingCubesErrorShrinksWithTheRadius) {
   const Settled coarse = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, 1, 0.03);
@@ -207,13 +209,14 @@ TEST(BodyCoupling, TheFloatingCubesErrorShrinksWithTheRadius) {
   EXPECT_NEAR(fine.mean_force_z, fine.weight, 0.05 * fine.weight);
 }
 
-// Issue 17's 5 % on the GPU, where the resolution it needs is cheap: at r = 0.006 the cube is 50 r
-// on a side and the gap the first-order error predicts (0.88 r over the side, from the CPU's
-// 10 r-30 r runs) 3.5 % of half. Two sampling seeds, each held to 5 %.
-TEST(Cuda, ABodyCubeOfHalfTheWatersDensityFloatsWithinFivePercentOfHalfAtFiftyRadiiASide) {
+// Issue 17's 5 % on the GPU, where the resolution it needs is cheap: r = 0.005, the cube 60 r on a
+// side (364k particles). On the CPU the gap to half fell from 16.2 % at 10 r a side to 9.3, 5.8
+// and 5.3 % at 20, 30 and 40 r (seed 1, 3 s); here 5 s, the mean over the last second, two
+// sampling seeds, each held to 5 %.
+TEST(Cuda, ABodyCubeOfHalfTheWatersDensityFloatsWithinFivePercentOfHalfAtSixtyRadiiASide) {
   REQUIRE_GPU();
   for (int seed = 1; seed <= 2; ++seed) {
-    const Settled s = run_cube(500.0, 0.33, 0.45, 0.9, 3.0, 0.0, seed, 0.006, "cuda");
+    const Settled s = run_cube(500.0, 0.33, 0.45, 0.9, 5.0, 0.0, seed, 0.005, "cuda");
     EXPECT_NEAR(s.mean_share, 0.5, 0.05 * 0.5) << "seed " << seed;
     EXPECT_NEAR(s.mean_force_z, s.weight, 0.05 * s.weight) << "seed " << seed;
   }
