@@ -26,10 +26,10 @@ struct RenderSettings {
   std::optional<double> speed_max;     // its top (red), m/s; absent ("auto"): sqrt(2 |g| H), H the container's height
   bool show_boundary = false;          // draw the container's boundary particles, in one colour
   std::string style = "particles";     // "particles" (lit spheres by speed) or "water" (dfpbf run --style wins)
+  bool water_speed_tint = false;       // the water style coloured by speed (speed_min to speed_max), with the colour bar
   // The water style's spray, foam and bubbles (cuda/physics/diffuse_particles.cuh), which the
   // backend computes for the frames (engine/diffuse_params.h): at most this many (0: none), each
   // living between half of foam_lifetime and all of it.
-  bool water_speed_tint = false;       // the water style coloured by speed (speed_min to speed_max), with the colour bar
   int foam_max_particles = 50000;
   double foam_lifetime = 2.0;  // s
 };
