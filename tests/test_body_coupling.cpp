@@ -223,14 +223,21 @@ TEST(Cuda, ABodyCubeOfHalfTheWatersDensityFloatsWithinFivePercentOfHalfAtSixtyRa
 }
 
 // The radii of DFPBF_ARCHIMEDES_RADII (comma-separated); each must divide 0.15 m, so that the cube
-// and the pool are whole spacings.
-std::vector<double> archimedes_radii() {
+// and the pool are whole spacings. An entry that is not a positive number is reported in *bad.
+std::vector<double> archimedes_radii(std::string* bad) {
   std::vector<double> radii;
   const char* asked = std::getenv("DFPBF_ARCHIMEDES_RADII");
   const std::string list = asked ? asked : "";
   for (std::size_t at = 0; at < list.size();) {
     const std::size_t comma = std::min(list.find(',', at), list.size());
-    radii.push_back(std::stod(list.substr(at, comma - at)));
+    const std::string item = list.substr(at, comma - at);
+    char* end = nullptr;
+    const double r = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(r > 0.0)) {
+      *bad = "DFPBF_ARCHIMEDES_RADII: expected positive radii in metres separated by commas, got '" + item + "'";
+      return {};
+    }
+    radii.push_back(r);
     at = comma + 1;
   }
   return radii;
@@ -242,10 +249,14 @@ std::vector<double> archimedes_radii() {
 // resolution"). Skipped when no radius is set: at r = 0.0075 it is 90k particles, many minutes a
 // radius on two cores.
 TEST(BodyCoupling, FloatingCubeAtTheRadiiAsked) {
-  const std::vector<double> radii = archimedes_radii();
+  std::string bad;
+  const std::vector<double> radii = archimedes_radii(&bad);
+  ASSERT_TRUE(bad.empty()) << bad;
   if (radii.empty()) GTEST_SKIP() << "set DFPBF_ARCHIMEDES_RADII to measure";
   const char* b = std::getenv("DFPBF_ARCHIMEDES_BACKEND");
   const std::string backend = b && *b ? b : "cpu";
+  ASSERT_TRUE(backend == "cpu" || backend == "cuda")
+      << "DFPBF_ARCHIMEDES_BACKEND: expected cpu or cuda, got '" << backend << "'";
   if (backend == "cuda") REQUIRE_GPU();
   for (double r : radii) {
     const double spacings = 0.5 * kSide / r;  // the cube's side in spacings of 2r
