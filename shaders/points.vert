@@ -19,7 +19,9 @@ uniform vec3 u_fixed_colour;
 // The water style's depth pass sets it: the sprite drawn at its sphere's nearest depth, c.z + r,
 // on the ray through its centre (the same place on the screen), so that every depth its fragment
 // shader writes lies behind the sprite's and it may declare depth_greater, which lets the depth
-// test reject hidden spheres before their fragments run. Off (the default): at the centre.
+// test reject hidden spheres before their fragments run. Off (the default): at the centre. A
+// sphere within its radius of the camera keeps its centre (the shift would pass the eye); its
+// depths may then break depth_greater, which only the camera inside the water would show.
 uniform bool u_sprite_at_front;
 
 out vec3 v_center_view;
