@@ -122,10 +122,9 @@ class CudaBackend final : public Backend {
     const GridView fluid{config_.grid, xp_.data(), grid_.cell_start()};
     const GridView boundary{config_.grid, bx_.data(), boundary_cell_start_.data()};
     // Counts go straight into the offset arrays and are scanned in place (CUB allows it).
-    launch_.each(n_ + 1,
-                 CountNeighboursPhase{fluid, boundary, n_, config_.kernel.h2, fluid_offsets_.data(),
-                                      boundary_offsets_.data()},
-                 "count_neighbours");
+    const CountNeighboursPhase count{fluid, boundary, n_, config_.kernel.h2, fluid_offsets_.data(),
+                                     boundary_offsets_.data()};
+    launch_.each(n_ + 1, count, "count_neighbours");
     scan_in_place(fluid_offsets_);
     scan_in_place(boundary_offsets_);
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_->fluid_total, fluid_offsets_.data() + n_, sizeof(uint32_t),
@@ -150,7 +149,8 @@ class CudaBackend final : public Backend {
     chebyshev_k_ = 0;
     chebyshev_weight_ = 1.0f;
     if (n_ == 0 || config_.warm_start <= 0.0f) return;
-    launch_.each(n_, CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start}, "carry");
+    launch_.each(n_, CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start,
+                                           config_.warm_start_floor}, "carry");
     // The carried multipliers' correction, as one more Jacobi iteration would apply it.
     solver_->start();
     correct_positions(carried_.data(), kNoTensileCorrection, omega, solver_->gate(0));

@@ -280,16 +280,20 @@ TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
 }  // namespace
 
 // The warm start (docs/physics.md, step 4.0): a second "step" starts from the multipliers the
-// first one summed. Its correction, and the iterations after it with their give-back of
-// carried pushes, must match the reference.
-TEST(EngineWarmStart, MatchesReference) {
+// first one summed, none below the floor of solver.warm_start_cap. Its correction, and the
+// iterations after it with their give-back of carried pushes, must match the reference.
+namespace {
+
+// One warm-started run of two steps with the given cap; `largest` is the largest warm-start move
+// (a void function: the ASSERTs return).
+void expect_warm_start_matches_reference(double cap, unsigned seed, double& largest) {
+  SCOPED_TRACE("warm_start_cap " + std::to_string(cap));
   const double r = 0.025;
   Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0.0, 0.0, 0.0}, {0.6, 0.5, 0.5}, r, "rdfpbf");
   scene.solver.omega = 0.1;
   scene.solver.warm_start = 1.0;
+  scene.solver.warm_start_cap = cap;
   const float omega = 0.1f;
-  const unsigned seed = static_cast<unsigned>(std::random_device{}());
-  SCOPED_TRACE("seed " + std::to_string(seed));
   const InitialState st = test::random_compressed_state(scene, seed);
   const std::size_t n = st.fluid_positions.size();
   auto eng = test::make_cpu_backend(scene, st);
@@ -300,6 +304,7 @@ TEST(EngineWarmStart, MatchesReference) {
 
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> shift(-0.1f * static_cast<float>(r), 0.1f * static_cast<float>(r));
+  largest = 0.0;
   for (int step = 0; step < 2; ++step) {
     SCOPED_TRACE("step " + std::to_string(step));
     ASSERT_FALSE(eng->build_neighbourhoods().found);
@@ -315,7 +320,6 @@ TEST(EngineWarmStart, MatchesReference) {
       for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(xe[i], before[i]) << "nothing is carried into the first step";
     } else {
       const auto de = difference(xe, before), dr = difference(ref.predicted_positions(), before);
-      double largest = 0.0;
       for (const auto& d : dr) largest = std::max(largest, glm::length(d));
       EXPECT_GT(largest, 1e-3 * r) << "the carried multipliers should move particles";
       EXPECT_LT(relative_error(de, dr), 2e-3) << "warm-start correction";
@@ -339,4 +343,17 @@ TEST(EngineWarmStart, MatchesReference) {
     for (std::size_t k = 0; k < n; ++k) moved[eng->ids()[k]] = to_dvec(eng->predicted_positions()[k]);
     ref.predicted_positions() = moved;
   }
+}
+
+}  // namespace
+
+// The cap binds: the random compression puts carried multipliers above that of a 0.2 %
+// compression, and the floor must shorten the warm start's largest move, in both.
+TEST(EngineWarmStart, MatchesReference) {
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  double uncapped = 0.0, capped = 0.0;
+  expect_warm_start_matches_reference(0.0, seed, uncapped);
+  expect_warm_start_matches_reference(0.002, seed, capped);
+  EXPECT_LT(capped, 0.9 * uncapped) << "the cap should bind";
 }

@@ -132,6 +132,10 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
   for (long k = 0; k < count; ++k) {
     const unsigned seed = first + static_cast<unsigned>(k);
     Scene scene = test::random_scene(seed, lim);
+    // DFPBF_RANDOM_SCENES_WARM=theta: every position-based scene warm-started (none has dynamic
+    // bodies, which refuse it).
+    if (const char* w = std::getenv("DFPBF_RANDOM_SCENES_WARM"); w && scene.solver.method != "dfsph")
+      scene.solver.warm_start = std::strtod(w, nullptr);
     const long n = static_cast<long>(test::sampled_fluid(scene));
     particles += n;
     fewest = fewest < 0 ? n : std::min(fewest, n);

@@ -80,9 +80,9 @@ json base_scene() {
 }
 
 // Keys the base scene leaves out (optional, or exclusive with a key it has): set in turn too.
-const char* const kAbsentKeys[] = {"/solver/warm_start", "/solver/max_correction", "/solver/max_density_error",
-                                   "/time/max_courant",
-                                   "/time/max_substeps", "/wind/pulse/a3_period", "/wind/pulse/a3_pulse_width"};
+const char* const kAbsentKeys[] = {"/solver/warm_start",      "/solver/warm_start_cap", "/solver/max_correction",
+                                   "/solver/max_density_error", "/time/max_courant",      "/time/max_substeps",
+                                   "/wind/pulse/a3_period",     "/wind/pulse/a3_pulse_width"};
 
 // Every key of the base scene, sections included, as JSON pointers.
 void collect_keys(const json& j, const std::string& pointer, std::vector<std::string>& out) {

@@ -1,10 +1,11 @@
-// The warm start's multiplier rule (cuda/physics/density_constraint.cuh, warm_lambda) against
-// its definition in docs/physics.md, on random inputs.
+// The warm start's multiplier rules (cuda/physics/density_constraint.cuh, warm_lambda and
+// carried_multiplier) against their definitions in docs/physics.md, on random inputs.
 #include "cuda/physics/density_constraint.cuh"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 using namespace dfpbf;
@@ -47,4 +48,22 @@ TEST(WarmLambda, GivesBackAtMostWhatIsCarriedAndWhatTheConstraintAsks) {
   float carried = -0.01f;
   EXPECT_EQ(warm_lambda(-0.02f, -1.0f, false, carried), constraint_lambda(-0.02f, -1.0f, false));
   EXPECT_EQ(carried, -0.01f);
+}
+
+// The carried share (docs/physics.md step 4.0): theta times the sum, no lower than the floor of
+// solver.warm_start_cap; a floor of -infinity (no cap) leaves theta times the sum.
+TEST(WarmLambda, CarriedShareIsThetaTimesTheSumNoLowerThanTheFloor) {
+  const unsigned seed = std::random_device{}();
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> sum(-50.0f, 5.0f), theta(0.0f, 1.0f), floor(-20.0f, -0.1f);
+  const float none = -std::numeric_limits<float>::infinity();
+  for (int k = 0; k < 1000; ++k) {
+    const float s = sum(rng), t = theta(rng), f = floor(rng);
+    const float c = carried_multiplier(t, s, f);
+    EXPECT_GE(c, f);
+    if (t * s >= f) EXPECT_EQ(c, t * s);
+    else EXPECT_EQ(c, f);
+    EXPECT_EQ(carried_multiplier(t, s, none), t * s);
+  }
 }

@@ -245,16 +245,20 @@ fi
 
 if has warm; then
   # The warm start (solver.warm_start, docs/physics.md) against the paper's cold start over the
-  # same steps: 73k (steps 11-110) and 1M (steps 11-60, the window of scale1m's cold run).
+  # same steps, on the tall benchmark column: 73.4k (steps 11-110) and 1M (steps 11-60), the 1M
+  # also with the carried multipliers uncapped (solver.warm_start_cap = 0), which blew up there.
   for w in 0 0.5; do
-    $BIN bench scenes/dam_break_73k.json --backend cuda --steps 100 --warmup 10 --set solver.warm_start=$w \
+    $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 100 --warmup 10 --set solver.warm_start=$w \
       --csv "$OUT/warm$w-73k.csv" >"$OUT/warm$w-73k.log" 2>&1 && note "$(bench_line warm$w-73k "$OUT/warm$w-73k.csv")"
   done
-  $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set solver.warm_start=0.5 \
-    --set particle_radius=0.010638298 --csv "$OUT/warm0.5-1m.csv" >"$OUT/warm0.5-1m.log" 2>&1 &&
-    note "$(bench_line warm0.5-1m "$OUT/warm0.5-1m.csv")"
-  # WARM_10M=1 adds the 9.8M dam break (steps 11-60, as scale's cold run; its set-up takes a minute).
-  [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/dam_break_73k.json --backend cuda --steps 50 --warmup 10 \
+  for c in "0 0.02" "0.5 0.02" "0.5 0"; do
+    read -r w cap <<<"$c"
+    $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set solver.warm_start=$w \
+      --set solver.warm_start_cap=$cap --set particle_radius=0.010638298 --csv "$OUT/warm$w-cap$cap-1m.csv" \
+      >"$OUT/warm$w-cap$cap-1m.log" 2>&1 && note "$(bench_line warm$w-cap$cap-1m "$OUT/warm$w-cap$cap-1m.csv")"
+  done
+  # WARM_10M=1 adds the 9.8M column (steps 11-60; its set-up takes a minute).
+  [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 \
     --set solver.warm_start=0.5 --set particle_radius=0.005 --csv "$OUT/warm0.5-10m.csv" >"$OUT/warm0.5-10m.log" 2>&1 &&
     note "$(bench_line warm0.5-10m "$OUT/warm0.5-10m.csv")"; }
 fi

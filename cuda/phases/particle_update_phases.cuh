@@ -9,6 +9,7 @@
 #include "cuda/physics/chebyshev.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/correction_bound.cuh"
+#include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/time_integration.cuh"
 #include "cuda/physics/wind_field.cuh"
 #include "cuda/phases/phase_value.cuh"
@@ -46,14 +47,15 @@ struct GatherPhase {
   DFPBF_HD void operator()(uint32_t i) const { out[i] = in[perm[i]]; }
 };
 
-// The warm start's carried share (docs/physics.md): carried = theta * sum, and the new sum
-// starts from it.
+// The warm start's carried share (docs/physics.md): carried = theta * sum, no lower than the
+// floor (carried_multiplier), and the new sum starts from it.
 struct CarryMultipliersPhase {
   float* carried;
   float* multiplier_sum;
   float theta;
+  float floor;
   DFPBF_HD void operator()(uint32_t i) const {
-    const float c = theta * multiplier_sum[i];
+    const float c = carried_multiplier(theta, multiplier_sum[i], floor);
     carried[i] = c;
     multiplier_sum[i] = c;
   }

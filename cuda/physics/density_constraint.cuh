@@ -68,6 +68,19 @@ DFPBF_HD inline float warm_lambda(float c, float alpha, bool inequality, float& 
   return lambda + given;
 }
 
+// The carried share of the last step's summed multipliers, theta * sum, no lower than `floor`
+// (-solver.warm_start_cap / D0: the push that corrects a compression of the cap). Why the floor:
+// deep in a tall column the carried pushes grow with the depth (at the floor of the 1M tall dam
+// break up to the multiplier of a 19 % compression in its first steps, 2 % at 73.4k), and the
+// correction of such a push is a small difference of large terms (the fluid above pushing down,
+// the floor up). Carried into a step whose neighbours have moved, the balance breaks and leaves
+// particle-sized noise: uncapped, the 1M run had 1,198 corrections over the trust region at
+// step 23 and 236,311 at step 26; with a cap of 2 %, none in 30 steps (bench/RESULTS.md).
+DFPBF_HD inline float carried_multiplier(float theta, float sum, float floor) {
+  const float c = theta * sum;
+  return c < floor ? floor : c;
+}
+
 // Macklin & Mueller's artificial pressure s_corr = -k (W_ij / W(dq h))^n; k = 0 switches it off.
 struct TensileCorrection {
   float k;

@@ -35,6 +35,7 @@ struct EngineConfig {
   ContainerClamp clamp;     // collision response with the container walls (prediction included)
   float max_correction;     // the density solver's trust region, m (correction_bound.cuh); 0: none
   float warm_start;         // theta: share of the last step's density multipliers carried over
+  float warm_start_floor;   // the lowest carried multiplier (the largest push): -cap / D0; -inf: no cap
   // Chebyshev acceleration of the density solver (chebyshev.cuh): rho of Wang's weights, 0 off.
   float chebyshev_rho = 0.0f;
   int chebyshev_delay = 2;

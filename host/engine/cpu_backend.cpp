@@ -116,7 +116,8 @@ void CpuBackend::start_density_solve(float omega) {
   chebyshev_k_ = 0;
   chebyshev_weight_ = 1.0f;
   if (config_.warm_start <= 0.0f) return;
-  parallel_for(fluid_count(), CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start});
+  parallel_for(fluid_count(), CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start,
+                                                     config_.warm_start_floor});
   // The carried multipliers' correction, as one more Jacobi iteration would apply it.
   correct_positions(carried_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, omega);
 }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace dfpbf {
 
@@ -32,6 +33,10 @@ EngineConfig make_engine_config(const Scene& scene) {
   const Vec3 inset{c.particle_radius, c.particle_radius, c.particle_radius};
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
   c.warm_start = static_cast<float>(scene.solver.warm_start);
+  // A multiplier of -C / D0 corrects a compression C in a particle inside the resting lattice.
+  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
+  c.warm_start_floor = scene.solver.warm_start_cap > 0.0 ? static_cast<float>(-scene.solver.warm_start_cap / d0)
+                                                         : -std::numeric_limits<float>::infinity();
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   if (scene.solver.acceleration == "chebyshev") {
     c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);

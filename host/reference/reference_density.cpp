@@ -43,11 +43,12 @@ double ReferenceSolver::density_ratio(std::size_t i) const {
 }
 
 // Step 4.0, the warm start (not in the paper; docs/physics.md): this step carries
-// theta times the last step's summed multipliers and applies their correction once.
+// theta times the last step's summed multipliers, none below the cap's floor, and applies their
+// correction once.
 void ReferenceSolver::start_density_solve() {
   const double theta = scene_.solver.warm_start;
   for (std::size_t i = 0; i < carried_.size(); ++i) {
-    carried_[i] = theta * multiplier_sum_[i];
+    carried_[i] = std::max(theta * multiplier_sum_[i], warm_start_floor_);
     multiplier_sum_[i] = carried_[i];
   }
   if (theta > 0.0) apply_position_correction(carried_, false);

@@ -105,6 +105,9 @@ void ReferenceSolver::init_lattice_constants() {
   // s_corr in the units of lambda: Macklin's term times |alpha| of a particle inside the
   // resting lattice, whose first gradient sum vanishes by symmetry (docs/physics.md 4.5).
   lattice_alpha_magnitude_ = 1.0 / (d0 + epsilon_);
+  // The warm start's largest carried push (docs/physics.md step 4.0): the multiplier -C / D0 that
+  // corrects a compression C = solver.warm_start_cap in a particle inside the resting lattice.
+  warm_start_floor_ = scene_.solver.warm_start_cap > 0.0 ? -scene_.solver.warm_start_cap / d0 : -1e300;
 }
 
 // Boundary volume scale gamma: the scene's number, or calibrated (docs/physics.md, "Boundary

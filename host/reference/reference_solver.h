@@ -158,6 +158,7 @@ class ReferenceSolver {
 
   double h_ = 0.0, volume_ = 0.0, dt_ = 0.0, time_ = 0.0, gamma_ = 1.0, epsilon_ = 0.0;
   double lattice_alpha_magnitude_ = 0.0;  // 1 / (D0 + eps): the lambda unit of s_corr
+  double warm_start_floor_ = -1e300;      // the lowest carried multiplier: -warm_start_cap / D0
   long step_ = 0;
   long bounded_corrections_ = 0;
   std::vector<glm::dvec3> x_, xp_, v_, xb_, ub_;

@@ -73,6 +73,7 @@ struct SolverSettings {
   // Warm start of the density solver (docs/physics.md): the share theta of the last step's
   // summed density multipliers that this step starts from. 0 is the paper's solver.
   double warm_start = 0.0;
+  double warm_start_cap = 0.02;
   // The density solver's trust region (docs/physics.md, "A step that cannot explode"): a
   // particle's correction in one iteration is at most this many particle radii; 0 is no bound.
   double max_correction = 0.5;

@@ -249,9 +249,14 @@ Section<SolverSettings> solver_section() {
            "Δq of s_corr as a fraction of the support radius h");
   d.number("warm_start", &SolverSettings::warm_start, share,
            "θ: the share of the last step's density multipliers each step starts from "
-           "([physics.md](physics.md#one-step-algorithm-a4), step 4). 0 is the paper's solver; 0.5 takes about "
-           "40 % fewer density iterations in the Table 2 dam breaks, but the 1M dam break blew up with it "
+           "([physics.md](physics.md#one-step-algorithm-a4), step 4). 0 is the paper's solver; 0.5 takes 39 % "
+           "fewer density iterations on the 73.4k tall dam break and 73 % fewer at 1M "
            "([bench/RESULTS.md](../bench/RESULTS.md)); 1 is unstable");
+  d.number("warm_start_cap", &SolverSettings::warm_start_cap, non_negative(),
+           "the most a carried multiplier may push, as the compression it would correct in a particle inside the "
+           "resting lattice ([physics.md](physics.md#one-step-algorithm-a4), step 4): deep in a tall column the "
+           "carried pushes grow with the depth, and carried into a step whose neighbours have moved they leave "
+           "particle-sized noise (the 1M dam break blew up with θ = 0.5 and no cap). 0 is no cap");
   d.number("max_correction", &SolverSettings::max_correction, non_negative(),
            "the density solver's trust region, in particle radii: a particle's correction in one iteration is "
            "shortened to at most this length ([physics.md](physics.md#a-step-that-cannot-explode)); 0 is no bound, "
