@@ -268,8 +268,8 @@ Section<SolverSettings> solver_section() {
   d.choice("acceleration", &SolverSettings::acceleration, {"none", "chebyshev"},
            "the density solver's iterations: `none`, the paper's relaxed Jacobi; `chebyshev`, the same with "
            "Wang's (2015) Chebyshev semi-iterative extrapolation, which carries a correction across a tall column in "
-           "fewer iterations ([physics.md](physics.md#chebyshev-acceleration)); the position-based methods without "
-           "dynamic bodies");
+           "fewer iterations ([physics.md](physics.md#chebyshev-acceleration)), but blew up the 1M tall dam break at "
+           "its second step; the position-based methods without dynamic bodies");
   d.number("chebyshev_rho", &SolverSettings::chebyshev_rho, open_unit,
            "ρ of the Chebyshev weights, the Jacobi iteration's spectral radius as estimated: higher extrapolates "
            "further (fewer iterations in tall columns, a larger largest density)");
