@@ -279,11 +279,11 @@ TEST(EngineVolumes, FluidAndBoundaryVolumesMatchReference) {
 
 }  // namespace
 
+namespace {
+
 // The warm start (docs/physics.md, step 4.0): a second "step" starts from the multipliers the
 // first one summed, none below the floor of solver.warm_start_cap. Its correction, and the
 // iterations after it with their give-back of carried pushes, must match the reference.
-namespace {
-
 // One warm-started run of two steps with the given cap; `largest` is the largest warm-start move
 // (a void function: the ASSERTs return).
 void expect_warm_start_matches_reference(double cap, unsigned seed, double& largest) {

@@ -132,8 +132,7 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
   for (long k = 0; k < count; ++k) {
     const unsigned seed = first + static_cast<unsigned>(k);
     Scene scene = test::random_scene(seed, lim);
-    // DFPBF_RANDOM_SCENES_WARM=theta: every position-based scene warm-started (none has dynamic
-    // bodies, which refuse it).
+    // DFPBF_RANDOM_SCENES_WARM=theta: every position-based scene warm-started (DFSPH has its own).
     if (const char* w = std::getenv("DFPBF_RANDOM_SCENES_WARM"); w && scene.solver.method != "dfsph")
       scene.solver.warm_start = std::strtod(w, nullptr);
     const long n = static_cast<long>(test::sampled_fluid(scene));

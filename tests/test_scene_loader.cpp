@@ -307,6 +307,10 @@ TEST(SceneLoader, RangesOfSolverValues) {
   EXPECT_EQ(parse(j).solver.warm_start, 0.5);
   EXPECT_EQ(parse(base()).solver.warm_start, 0.0) << "absent: the paper's solver";
   j = base();
+  j["solver"]["warm_start_cap"] = -0.01;
+  expect_json_error(j, {"key 'solver.warm_start_cap'", "expected a number >= 0", "got -0.01"});
+  EXPECT_EQ(parse(base()).solver.warm_start_cap, 0.02) << "absent: a 2 % cap";
+  j = base();
   j["solver"]["viscosity"] = -1;
   expect_json_error(j, {"key 'solver.viscosity'", "expected a number >= 0", "got -1"});
   j = base();

@@ -255,7 +255,8 @@ if has warm; then
     read -r w cap <<<"$c"
     $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set solver.warm_start=$w \
       --set solver.warm_start_cap=$cap --set particle_radius=0.010638298 --csv "$OUT/warm$w-cap$cap-1m.csv" \
-      >"$OUT/warm$w-cap$cap-1m.log" 2>&1 && note "$(bench_line warm$w-cap$cap-1m "$OUT/warm$w-cap$cap-1m.csv")"
+      >"$OUT/warm$w-cap$cap-1m.log" 2>&1 && note "$(bench_line warm$w-cap$cap-1m "$OUT/warm$w-cap$cap-1m.csv")" ||
+      note "warm $w cap $cap 1M: FAILED ($(tail -2 "$OUT/warm$w-cap$cap-1m.log" | tr '\n' ' '))"
   done
   # WARM_10M=1 adds the 9.8M column (steps 11-60; its set-up takes a minute).
   [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 \

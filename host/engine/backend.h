@@ -26,6 +26,7 @@ struct EngineConfig {
   SphKernel kernel;
   float particle_radius;
   float fluid_volume;       // V of eq. (5)
+  float lattice_d0;         // D0: the constraint-gradient denominator inside the resting lattice
   float boundary_volume_scale;  // gamma in V_b = gamma / sum_k W_bk (docs/physics.md)
   float particle_mass;      // rho0 V, kg: the fluid's impulse on the bodies
   Vec3 gravity;

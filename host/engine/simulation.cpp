@@ -18,6 +18,7 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.kernel = make_sph_kernel(type, static_cast<float>(scene.support_radius()));
   c.particle_radius = static_cast<float>(scene.particle_radius);
   c.fluid_volume = lattice_fluid_volume(c.kernel, static_cast<float>(scene.lattice_spacing()));
+  c.lattice_d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
   c.boundary_volume_scale =
       scene.boundary_volume_calibrated
           ? calibrated_boundary_volume_scale(c.kernel, static_cast<float>(scene.lattice_spacing()),
@@ -34,9 +35,8 @@ EngineConfig make_engine_config(const Scene& scene) {
   c.clamp = ContainerClamp{scene.clamp_to_container, c.container_min + inset, c.container_max - inset};
   c.warm_start = static_cast<float>(scene.solver.warm_start);
   // A multiplier of -C / D0 corrects a compression C in a particle inside the resting lattice.
-  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
-  c.warm_start_floor = scene.solver.warm_start_cap > 0.0 ? static_cast<float>(-scene.solver.warm_start_cap / d0)
-                                                         : -std::numeric_limits<float>::infinity();
+  const double cap = scene.solver.warm_start_cap;
+  c.warm_start_floor = cap > 0.0 ? static_cast<float>(-cap / c.lattice_d0) : -std::numeric_limits<float>::infinity();
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
   if (scene.solver.acceleration == "chebyshev") {
     c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);
@@ -53,7 +53,7 @@ std::string describe_first_bound(const Simulation& sim) {
   if (!b) return "";
   const Scene& scene = sim.scene();
   const EngineConfig c = make_engine_config(scene);
-  const float d0 = lattice_constraint_denominator(c.kernel, static_cast<float>(scene.lattice_spacing()), c.fluid_volume);
+  const float d0 = c.lattice_d0;
   const double p[3] = {b->position.x, b->position.y, b->position.z};
   double wall = 1e300;
   int axis = 0;

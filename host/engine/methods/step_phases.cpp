@@ -10,8 +10,7 @@ namespace dfpbf {
 DensityParams density_params(const Scene& scene, bool inequality, bool recompute_alpha, bool tensile_correction) {
   const SolverSettings& s = scene.solver;
   const EngineConfig config = make_engine_config(scene);
-  const float spacing = static_cast<float>(scene.lattice_spacing());
-  const float d0 = lattice_constraint_denominator(config.kernel, spacing, config.fluid_volume);
+  const float d0 = config.lattice_d0;
   DensityParams p{};
   p.omega = static_cast<float>(s.omega);
   p.epsilon = static_cast<float>(s.epsilon) * d0;
