@@ -146,8 +146,7 @@ class CudaBackend final : public Backend {
   }
 
   void start_density_solve(float omega) override {
-    chebyshev_k_ = 0;
-    chebyshev_weight_ = 1.0f;
+    if (config_.chebyshev_rho > 0.0f) solver_->reset_chebyshev();
     if (n_ == 0 || config_.warm_start <= 0.0f) return;
     launch_.each(n_, CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start,
                                            config_.warm_start_floor}, "carry");
@@ -166,22 +165,20 @@ class CudaBackend final : public Backend {
     const DensityLambdaPhase lambda{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(),
                                     lambda_.data(), density_.data(),
                                     config_.warm_start > 0.0f ? carried_.data() : nullptr, multiplier_sum_.data()};
-    // Chebyshev's weights follow the iterations as they are enqueued; those past the stop are not run.
+    // Chebyshev's weights are advanced on the device from each iteration's error (its restart
+    // needs the error, which the host does not wait for); iterations past the stop are not run.
     const bool chebyshev = config_.chebyshev_rho > 0.0f;
     if (chebyshev) chebyshev_start_.grow(n_), chebyshev_before_last_.grow(n_);
-    std::vector<float> weights;
     const DeviceSolveResult r = solver_->solve(rule, density_hint_, [&](int k) {
       launch_.each_lanes(n_, lambda, "density_lambda", partial_.data(), solver_->gate(k));
       solver_->decide(partial_.data(), launch_.lane_blocks(n_), total_.data(), rule, 1.0, k, n_);
       if (chebyshev) launch_.each(n_, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()}, "keep", solver_->gate(k));
       correct_positions(lambda_.data(), p.scorr, p.omega, solver_->gate(k));
       if (!chebyshev) return;
-      weights.push_back(chebyshev_weight(chebyshev_k_ + k, config_.chebyshev_delay, config_.chebyshev_rho,
-                                         weights.empty() ? chebyshev_weight_ : weights.back()));
-      launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
-                                      weights.back(), config_.clamp}, "chebyshev", solver_->gate(k));
+      solver_->advance_chebyshev(k, config_.chebyshev_delay, config_.chebyshev_rho, config_.chebyshev_restart);
+      launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), 1.0f,
+                                      config_.clamp, solver_->chebyshev()}, "chebyshev", solver_->gate(k));
     });
-    if (chebyshev) chebyshev_weight_ = weights[r.iterations - 1], chebyshev_k_ += r.iterations;
     return SolveResult{r.iterations, r.error, r.max};
   }
 
@@ -440,8 +437,6 @@ class CudaBackend final : public Backend {
   DfsphDevice dfsph_;                                     // DFSPH's solvers and warm-start sums
   DiffuseDevice diffuse_;                                 // the water style's spray, foam and bubbles
   DeviceBuffer<Vec3> chebyshev_start_, chebyshev_before_last_;  // Chebyshev acceleration (cpu_backend.h)
-  int chebyshev_k_ = 0;
-  float chebyshev_weight_ = 1.0f;
   // The boundary (backend.h, BoundarySet).
   DeviceBuffer<Vec3> bx_, bv_, bsurface_;
   DeviceBuffer<float> bvol_;
@@ -577,7 +572,7 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
-                      bound_.bytes() + sizeof(SolveControl) + rigid_.bytes() + impulse_sum_.bytes() +
+                      bound_.bytes() + solver_->bytes() + rigid_.bytes() + impulse_sum_.bytes() +
                       diffuse_.bytes() + dfsph_.bytes();
   for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_,
                         &chebyshev_start_, &chebyshev_before_last_}) total += b->bytes();

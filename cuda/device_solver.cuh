@@ -25,6 +25,7 @@ class DeviceSolver {
   // `host_control` is pinned host memory the decision is copied into.
   DeviceSolver(cudaStream_t stream, SolveControl* host_control) : stream_(stream), host_(host_control) {
     control_.resize(1);
+    chebyshev_.resize(1);
     DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&decided_, cudaEventDisableTiming));
   }
   ~DeviceSolver() { cudaEventDestroy(decided_); }
@@ -45,6 +46,18 @@ class DeviceSolver {
                                                                   control_.data(), k, rule, scale, particles);
     DFPBF_CUDA_LAUNCHED("reduce_and_decide_kernel");
   }
+
+  // The density solve's Chebyshev weights (chebyshev.cuh): zeroed where a solve starts, advanced
+  // after decide(k) from its error while iteration k runs; ChebyshevPhase reads the weight.
+  const ChebyshevSchedule* chebyshev() const { return chebyshev_.data(); }
+  void reset_chebyshev() {
+    DFPBF_CUDA_CHECK(cudaMemsetAsync(chebyshev_.data(), 0, sizeof(ChebyshevSchedule), stream_));
+  }
+  void advance_chebyshev(int k, int delay, float rho, bool restart) {
+    advance_chebyshev_kernel<<<1, 1, 0, stream_>>>(control_.data(), chebyshev_.data(), k, delay, rho, restart);
+    DFPBF_CUDA_LAUNCHED("advance_chebyshev_kernel");
+  }
+  std::size_t bytes() const { return control_.bytes() + chebyshev_.bytes(); }
 
   template <class Enqueue>
   DeviceSolveResult solve(const StopRule& rule, int& hint, Enqueue&& enqueue_iteration) {
@@ -70,6 +83,7 @@ class DeviceSolver {
   cudaStream_t stream_;
   SolveControl* host_;
   DeviceBuffer<SolveControl> control_;
+  DeviceBuffer<ChebyshevSchedule> chebyshev_;
   cudaEvent_t decided_ = nullptr;
 };
 

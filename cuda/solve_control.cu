@@ -24,6 +24,12 @@ __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD*
   }
 }
 
+__global__ void advance_chebyshev_kernel(const SolveControl* c, ChebyshevSchedule* s, int k, int delay, float rho,
+                                         bool restart) {
+  if (k > c->last) return;
+  chebyshev_advance(*s, c->error, delay, rho, restart);
+}
+
 __global__ void reduce_partials_kernel(const SumMaxD* partial, int n, SumMaxD* total) {
   double sum = 0.0, max = -1e300;
   for (int k = threadIdx.x; k < n; k += blockDim.x) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "cuda/ordered_reduction.cuh"
+#include "cuda/physics/chebyshev.cuh"
 #include "cuda/physics/stop_rule.cuh"
 
 #include <cuda_runtime.h>
@@ -35,5 +36,10 @@ __global__ void start_solve_kernel(SolveControl* c);
 // partial[0..n) -> total, then the stop rule on error = scale * sum / particles (iteration k).
 __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD* total, SolveControl* c, int k,
                                          StopRule rule, double scale, uint32_t particles);
+
+// Iteration k's Chebyshev weight (chebyshev_advance) from the error decide(k) left in c, where
+// the solve has not stopped before k.
+__global__ void advance_chebyshev_kernel(const SolveControl* c, ChebyshevSchedule* s, int k, int delay, float rho,
+                                         bool restart);
 
 }  // namespace dfpbf

@@ -19,6 +19,29 @@ DFPBF_HD inline float chebyshev_weight(int k, int delay, float rho, float last_w
   return 4.0f / (4.0f - rho * rho * last_weight);
 }
 
+// Where the weights of a solve stand; all zeros (as start_density_solve() leaves it) is a fresh
+// solve. count: iterations since the sequence (re)started; weight: the last one; last_error: the
+// mean error the last iteration measured.
+struct ChebyshevSchedule {
+  int count;
+  float weight;
+  double last_error;
+};
+
+// The weight of the next iteration, whose measurement (before its correction) gave mean error
+// `error`. With `restart`, an error above the last iteration's starts the sequence again from
+// plain Jacobi iterations: the adaptive restart of accelerated methods (O'Donoghue & Candes 2015),
+// here because the density solve is not the linear problem the weights assume (the inequality's
+// active set changes, the trust region shortens corrections), and the extrapolation then
+// amplifies what it should damp; without it the 1M tall column blew up at its second step
+// (bench/RESULTS.md, "Issue 19").
+DFPBF_HD inline float chebyshev_advance(ChebyshevSchedule& s, double error, int delay, float rho, bool restart) {
+  if (restart && s.count > 0 && error > s.last_error) s.count = 0;
+  s.weight = chebyshev_weight(s.count++, delay, rho, s.weight);
+  s.last_error = error;
+  return s.weight;
+}
+
 // One particle's extrapolation: `updated` is x^ (this iteration's update), `before_last` x*_{k-1}.
 // A weight of exactly 1 leaves x^ as it is (no rounding). Kept inside the container as every
 // correction is.

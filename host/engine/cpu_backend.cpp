@@ -113,8 +113,7 @@ void CpuBackend::compute_alpha(float epsilon) {
 }
 
 void CpuBackend::start_density_solve(float omega) {
-  chebyshev_k_ = 0;
-  chebyshev_weight_ = 1.0f;
+  chebyshev_ = ChebyshevSchedule{};
   if (config_.warm_start <= 0.0f) return;
   parallel_for(fluid_count(), CarryMultipliersPhase{carried_.data(), multiplier_sum_.data(), config_.warm_start,
                                                      config_.warm_start_floor});
@@ -145,14 +144,15 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
     chebyshev_before_last_.resize(n);
     parallel_for(n, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()});
   }
+  const double error = n > 0 ? s.sum / static_cast<double>(n) : 0.0;
   correct_positions(lambda_.data(), p.scorr, p.omega);
   if (chebyshev) {
-    chebyshev_weight_ =
-        chebyshev_weight(chebyshev_k_++, config_.chebyshev_delay, config_.chebyshev_rho, chebyshev_weight_);
-    parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
-                                   chebyshev_weight_, config_.clamp});
+    const float w = chebyshev_advance(chebyshev_, error, config_.chebyshev_delay, config_.chebyshev_rho,
+                                      config_.chebyshev_restart);
+    parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), w,
+                                   config_.clamp});
   }
-  return DensityIterationResult{n > 0 ? s.sum / static_cast<double>(n) : 0.0, n > 0 ? s.max : 1.0};
+  return DensityIterationResult{error, n > 0 ? s.max : 1.0};
 }
 
 void CpuBackend::clamp_to_bodies(float dt) {

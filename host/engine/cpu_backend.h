@@ -2,6 +2,7 @@
 // OpenMP launcher of parallel_for.h; the CUDA backend runs the same functors.
 #pragma once
 
+#include "cuda/physics/chebyshev.cuh"
 #include "cuda/physics/grid_cell.cuh"
 #include "cuda/physics/neighbourhood.cuh"
 #include "engine/cpu_diffuse.h"
@@ -109,10 +110,9 @@ class CpuBackend final : public Backend {
   // the grid sort); empty until a DFSPH solve first runs.
   std::array<std::vector<float>, 2> dfsph_sum_;
   // Chebyshev acceleration (config.chebyshev_rho > 0): x* of the iteration before last and at the
-  // start of this one, the iteration count of the solve and its last weight.
+  // start of this one, and where the solve's weights stand.
   std::vector<Vec3> chebyshev_before_last_, chebyshev_start_;
-  int chebyshev_k_ = 0;
-  float chebyshev_weight_ = 1.0f;
+  ChebyshevSchedule chebyshev_{};
   // The body clamp's pushes of this sub-step and their bodies (forces collected only); emptied
   // when accumulate_body_impulses() has taken them.
   std::vector<Vec3> push_;

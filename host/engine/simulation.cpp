@@ -41,6 +41,7 @@ EngineConfig make_engine_config(const Scene& scene) {
   if (scene.solver.acceleration == "chebyshev") {
     c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);
     c.chebyshev_delay = scene.solver.chebyshev_delay;
+    c.chebyshev_restart = scene.solver.chebyshev_restart;
   }
   c.collect_body_forces = scene.has_dynamic_bodies();
   // 0.05 r: body_clamp.cuh says why.

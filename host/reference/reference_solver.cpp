@@ -176,18 +176,23 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   double err = 0.0, rmax = 0.0;
   // Chebyshev acceleration (docs/physics.md): after iteration k's update, x* = w (x* - x*_{k-1})
   // + x*_{k-1}, w = 1 for the first `delay` iterations, then 2 / (2 - rho^2), then
-  // 4 / (4 - rho^2 w_last); kept inside the container as every correction is.
+  // 4 / (4 - rho^2 w_last); kept inside the container as every correction is. With the restart,
+  // the count j starts again at 0 wherever an iteration's mean error is above the last one's.
   const bool chebyshev = sv.acceleration == "chebyshev";
   const double rho2 = sv.chebyshev_rho * sv.chebyshev_rho;
-  double weight = 1.0;
+  double weight = 1.0, last_err = 0.0;
+  int j = 0;
   std::vector<glm::dvec3> start, before_last;
   do {
     if (chebyshev) start = xp_;
     err = density_iteration();
     if (chebyshev) {
-      weight = k < sv.chebyshev_delay ? 1.0 : k == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
+      if (sv.chebyshev_restart && j > 0 && err > last_err) j = 0;
+      weight = j < sv.chebyshev_delay ? 1.0 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
       if (weight != 1.0) extrapolate(before_last, weight);
       before_last = start;
+      last_err = err;
+      ++j;
     }
     ++k;
     rmax = 0.0;  // rho_ holds this iteration's measurement (4.1)

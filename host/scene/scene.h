@@ -83,10 +83,12 @@ struct SolverSettings {
   double max_density_error = 0.03;
   // Chebyshev semi-iterative acceleration of the density solver's Jacobi iterations (Wang 2015;
   // docs/physics.md, "Chebyshev acceleration"): "none" is the paper's solver. rho is the
-  // estimate of the Jacobi iteration's spectral radius, delay the plain iterations before it starts.
+  // estimate of the Jacobi iteration's spectral radius, delay the plain iterations before it
+  // starts; restart: plain iterations again wherever the mean error rises.
   std::string acceleration = "none";
   double chebyshev_rho = 0.95;
   int chebyshev_delay = 2;
+  bool chebyshev_restart = true;
 };
 
 struct TimeSettings {

@@ -268,13 +268,18 @@ Section<SolverSettings> solver_section() {
   d.choice("acceleration", &SolverSettings::acceleration, {"none", "chebyshev"},
            "the density solver's iterations: `none`, the paper's relaxed Jacobi; `chebyshev`, the same with "
            "Wang's (2015) Chebyshev semi-iterative extrapolation, which carries a correction across a tall column in "
-           "fewer iterations ([physics.md](physics.md#chebyshev-acceleration)), but blew up the 1M tall dam break at "
-           "its second step; the position-based methods without dynamic bodies");
+           "fewer iterations ([physics.md](physics.md#chebyshev-acceleration)); the position-based methods without "
+           "dynamic bodies");
   d.number("chebyshev_rho", &SolverSettings::chebyshev_rho, open_unit,
            "ρ of the Chebyshev weights, the Jacobi iteration's spectral radius as estimated: higher extrapolates "
            "further (fewer iterations in tall columns, a larger largest density)");
   d.integer("chebyshev_delay", &SolverSettings::chebyshev_delay, 1, INT_MAX, "",
             "plain Jacobi iterations before the Chebyshev weights start (Wang's S)");
+  d.boolean("chebyshev_restart", &SolverSettings::chebyshev_restart,
+            "start the Chebyshev weights again, after `chebyshev_delay` plain iterations, wherever an iteration's "
+            "mean density error is above the last one's (an adaptive restart): the extrapolation is made for a "
+            "linear problem and amplifies what the inequality and the trust region change; false is Wang's "
+            "sequence unbroken, which blew up the 1M tall dam break at its second step");
   finish(s, SolverSettings{});
   return s;
 }
