@@ -193,13 +193,15 @@ fi
 if has chebyshev; then
   # Issue 19: the density solver's iterations and time against particle count, plain and with
   # Chebyshev acceleration, on the tall benchmark column at 73.4k, 282k, 1M and 4M particles
-  # (steps 11-60; CHEBYSHEV_10M=1 adds 9.8M).
+  # (steps 11-60; CHEBYSHEV_10M=1 adds 9.8M); `warm` is Chebyshev with the capped warm start.
   cheb_radii=(0.025 0.0161290323 0.010638298 0.0067567568)
   [ -z "${CHEBYSHEV_10M:-}" ] || cheb_radii+=(0.005)
   for r in "${cheb_radii[@]}"; do
-    for a in none chebyshev; do
+    for a in none chebyshev warm; do
+      extra=(--set solver.acceleration=$a)
+      [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
       $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
-        --set solver.acceleration=$a --csv "$OUT/bench-cuda-tall-$a-r$r.csv" >"$OUT/bench-cuda-tall-$a-r$r.log" 2>&1 &&
+        "${extra[@]}" --csv "$OUT/bench-cuda-tall-$a-r$r.csv" >"$OUT/bench-cuda-tall-$a-r$r.log" 2>&1 &&
         note "$(bench_line tall-$a-r$r "$OUT/bench-cuda-tall-$a-r$r.csv")" ||
         note "tall $a r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-tall-$a-r$r.log" | tr '\n' ' '))"
     done
