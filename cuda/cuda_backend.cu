@@ -165,8 +165,8 @@ class CudaBackend final : public Backend {
     const DensityLambdaPhase lambda{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(),
                                     lambda_.data(), density_.data(),
                                     config_.warm_start > 0.0f ? carried_.data() : nullptr, multiplier_sum_.data()};
-    // Chebyshev's weights are advanced on the device from each iteration's error (its restart
-    // needs the error, which the host does not wait for); iterations past the stop are not run.
+    // Chebyshev's weights are advanced on the device from each iteration's error and trust region
+    // (the restart needs them; the host does not wait); iterations past the stop are not run.
     const bool chebyshev = config_.chebyshev_rho > 0.0f;
     if (chebyshev) chebyshev_start_.grow(n_), chebyshev_before_last_.grow(n_);
     const DeviceSolveResult r = solver_->solve(rule, density_hint_, [&](int k) {
@@ -175,7 +175,8 @@ class CudaBackend final : public Backend {
       if (chebyshev) launch_.each(n_, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()}, "keep", solver_->gate(k));
       correct_positions(lambda_.data(), p.scorr, p.omega, solver_->gate(k));
       if (!chebyshev) return;
-      solver_->advance_chebyshev(k, config_.chebyshev_delay, config_.chebyshev_rho, config_.chebyshev_restart);
+      solver_->advance_chebyshev(k, bound_.data(), config_.chebyshev_delay, config_.chebyshev_rho,
+                                 config_.chebyshev_restart);
       launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), 1.0f,
                                       config_.clamp, solver_->chebyshev()}, "chebyshev", solver_->gate(k));
     });

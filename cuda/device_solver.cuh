@@ -48,13 +48,15 @@ class DeviceSolver {
   }
 
   // The density solve's Chebyshev weights (chebyshev.cuh): zeroed where a solve starts, advanced
-  // after decide(k) from its error while iteration k runs; ChebyshevPhase reads the weight.
+  // after decide(k) from its error and iteration k's correction; ChebyshevPhase reads the weight.
   const ChebyshevSchedule* chebyshev() const { return chebyshev_.data(); }
   void reset_chebyshev() {
     DFPBF_CUDA_CHECK(cudaMemsetAsync(chebyshev_.data(), 0, sizeof(ChebyshevSchedule), stream_));
   }
-  void advance_chebyshev(int k, int delay, float rho, bool restart) {
-    advance_chebyshev_kernel<<<1, 1, 0, stream_>>>(control_.data(), chebyshev_.data(), k, delay, rho, restart);
+  // `bounded`: the trust region's running count of shortened corrections, on the device.
+  void advance_chebyshev(int k, const uint32_t* bounded, int delay, float rho, bool restart) {
+    advance_chebyshev_kernel<<<1, 1, 0, stream_>>>(control_.data(), bounded, chebyshev_.data(), k, delay, rho,
+                                                   restart);
     DFPBF_CUDA_LAUNCHED("advance_chebyshev_kernel");
   }
   std::size_t bytes() const { return control_.bytes() + chebyshev_.bytes(); }

@@ -24,10 +24,10 @@ __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD*
   }
 }
 
-__global__ void advance_chebyshev_kernel(const SolveControl* c, ChebyshevSchedule* s, int k, int delay, float rho,
-                                         bool restart) {
+__global__ void advance_chebyshev_kernel(const SolveControl* c, const uint32_t* bounded, ChebyshevSchedule* s, int k,
+                                         int delay, float rho, bool restart) {
   if (k > c->last) return;
-  chebyshev_advance(*s, c->error, delay, rho, restart);
+  chebyshev_advance(*s, c->error, *bounded, delay, rho, restart);
 }
 
 __global__ void reduce_partials_kernel(const SumMaxD* partial, int n, SumMaxD* total) {

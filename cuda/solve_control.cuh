@@ -37,9 +37,9 @@ __global__ void start_solve_kernel(SolveControl* c);
 __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD* total, SolveControl* c, int k,
                                          StopRule rule, double scale, uint32_t particles);
 
-// Iteration k's Chebyshev weight (chebyshev_advance) from the error decide(k) left in c, where
-// the solve has not stopped before k.
-__global__ void advance_chebyshev_kernel(const SolveControl* c, ChebyshevSchedule* s, int k, int delay, float rho,
-                                         bool restart);
+// Iteration k's Chebyshev weight (chebyshev_advance) from the error decide(k) left in c and the
+// trust region's running count *bounded, where the solve has not stopped before k.
+__global__ void advance_chebyshev_kernel(const SolveControl* c, const uint32_t* bounded, ChebyshevSchedule* s, int k,
+                                         int delay, float rho, bool restart);
 
 }  // namespace dfpbf

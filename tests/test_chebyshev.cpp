@@ -81,31 +81,30 @@ TEST(Chebyshev, MatchesTheReferenceOnRandomScenes) {
   }
 }
 
-// The schedule (chebyshev_advance): without the restart Wang's weights whatever the errors; with
-// it, an error above the last one starts the sequence again (delay plain iterations, then
-// 2 / (2 - rho^2)), and a falling error never does.
-TEST(Chebyshev, ScheduleRestartsWhereTheErrorRises) {
+// The schedule (chebyshev_advance): without the restart Wang's weights whatever happens; with it,
+// an error above 1.5 times the smallest since the (re)start, or a correction the trust region
+// shortened, starts the sequence again (delay plain iterations, then 2 / (2 - rho^2), then
+// 4 / (4 - rho^2 w)); a smaller rise never does.
+TEST(Chebyshev, ScheduleRestartsWhereTheErrorGrowsOrTheTrustRegionBites) {
   const float rho = 0.95f;
   const int delay = 2;
-  const double errors[] = {1.0, 0.5, 0.25, 0.3, 0.2, 0.1, 0.05, 0.06};
+  // Iteration 3 rises 1.2x (no restart), 4 to 2x the best (restart), 8 shortens a correction.
+  const double errors[] = {1.0, 0.5, 0.25, 0.3, 0.5, 0.2, 0.1, 0.05, 0.04, 0.03};
+  const uint32_t bounded[] = {0, 0, 0, 0, 0, 0, 0, 0, 3, 3};
+  const int since_restart[] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1};
   ChebyshevSchedule plain{}, restarted{};
-  float wang = 1.0f;
-  float last = 1.0f;
-  int j = 0;  // iterations since the (re)start
-  for (int k = 0; k < 8; ++k) {
+  float wang = 1.0f, last = 1.0f;
+  for (int k = 0; k < 10; ++k) {
     wang = chebyshev_weight(k, delay, rho, wang);
-    EXPECT_EQ(chebyshev_advance(plain, errors[k], delay, rho, false), wang) << "iteration " << k;
-    if (k > 0 && errors[k] > errors[k - 1]) j = 0;
+    EXPECT_EQ(chebyshev_advance(plain, errors[k], bounded[k], delay, rho, false), wang) << "iteration " << k;
+    const int j = since_restart[k];
     const float expected = j < delay ? 1.0f : j == delay ? 2.0f / (2.0f - rho * rho) : 4.0f / (4.0f - rho * rho * last);
-    last = chebyshev_advance(restarted, errors[k], delay, rho, true);
+    last = chebyshev_advance(restarted, errors[k], bounded[k], delay, rho, true);
     EXPECT_FLOAT_EQ(last, expected) << "iteration " << k << ", " << j << " since the restart";
-    ++j;
   }
-  // Iterations 3 and 7 rose: 3 and 4 plain, 5 and 6 extrapolated, 7 plain again.
-  EXPECT_EQ(restarted.count, 1);
-  EXPECT_EQ(restarted.weight, 1.0f);
-  EXPECT_DOUBLE_EQ(restarted.last_error, 0.06);
-  EXPECT_EQ(plain.count, 8);
+  EXPECT_EQ(restarted.count, 2);
+  EXPECT_DOUBLE_EQ(restarted.best, 0.03);
+  EXPECT_EQ(plain.count, 10);
 }
 
 // Where it does not apply, the loader says so, naming the file and the key.

@@ -5,6 +5,8 @@
 // carries a correction about one particle layer an iteration; the extrapolation carries it further.
 #pragma once
 
+#include <cstdint>
+
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
@@ -20,25 +22,37 @@ DFPBF_HD inline float chebyshev_weight(int k, int delay, float rho, float last_w
 }
 
 // Where the weights of a solve stand; all zeros (as start_density_solve() leaves it) is a fresh
-// solve. count: iterations since the sequence (re)started; weight: the last one; last_error: the
-// mean error the last iteration measured.
+// solve. count: iterations since the sequence (re)started; weight: the last one; best: the
+// smallest mean error since then; bounded_seen: the trust region's running count of shortened
+// corrections as the last iteration left it.
 struct ChebyshevSchedule {
   int count;
   float weight;
-  double last_error;
+  double best;
+  uint32_t bounded_seen;
 };
 
+// An error this many times the smallest since the (re)start restarts the weights.
+constexpr double kChebyshevRestartGrowth = 1.5;
+
 // The weight of the next iteration, whose measurement (before its correction) gave mean error
-// `error`. With `restart`, an error above the last iteration's starts the sequence again from
-// plain Jacobi iterations: the adaptive restart of accelerated methods (O'Donoghue & Candes 2015),
-// here because the density solve is not the linear problem the weights assume (the inequality's
-// active set changes, the trust region shortens corrections), and the extrapolation then
-// amplifies what it should damp; without it the 1M tall column blew up at its second step
-// (bench/RESULTS.md, "Issue 19").
-DFPBF_HD inline float chebyshev_advance(ChebyshevSchedule& s, double error, int delay, float rho, bool restart) {
-  if (restart && s.count > 0 && error > s.last_error) s.count = 0;
+// `error` and after whose correction the trust region's running count is `bounded`. With
+// `restart`, the sequence starts again from plain Jacobi iterations where the error grew to
+// kChebyshevRestartGrowth times its smallest since the (re)start, or where the trust region
+// shortened a correction in this iteration: an adaptive restart (O'Donoghue & Candes 2015). The
+// weights assume a linear iteration; the density solve is not one (the inequality's active set
+// changes, the trust region shortens corrections), and where it departs far enough the
+// extrapolation amplifies what it should damp. Without it the 1M tall column blew up at its
+// second step; restarting at any rise of the error kept it stable but cost 50-100 % more
+// iterations at 73k-298k, and the growth test alone let it blow up at step 19 (the mean error
+// hides a local blow-up; the trust region sees it): bench/RESULTS.md, "Issue 19: Chebyshev".
+DFPBF_HD inline float chebyshev_advance(ChebyshevSchedule& s, double error, uint32_t bounded, int delay, float rho,
+                                        bool restart) {
+  const bool shortened = bounded != s.bounded_seen;
+  s.bounded_seen = bounded;
+  if (restart && s.count > 0 && (error > kChebyshevRestartGrowth * s.best || shortened)) s.count = 0;
+  if (s.count == 0 || error < s.best) s.best = error;
   s.weight = chebyshev_weight(s.count++, delay, rho, s.weight);
-  s.last_error = error;
   return s.weight;
 }
 

@@ -177,21 +177,23 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   // Chebyshev acceleration (docs/physics.md): after iteration k's update, x* = w (x* - x*_{k-1})
   // + x*_{k-1}, w = 1 for the first `delay` iterations, then 2 / (2 - rho^2), then
   // 4 / (4 - rho^2 w_last); kept inside the container as every correction is. With the restart,
-  // the count j starts again at 0 wherever an iteration's mean error is above the last one's.
+  // the count j since the sequence began starts again at 0 wherever an iteration's mean error is
+  // above 1.5 times the smallest since then, or the trust region shortened one of its corrections.
   const bool chebyshev = sv.acceleration == "chebyshev";
   const double rho2 = sv.chebyshev_rho * sv.chebyshev_rho;
-  double weight = 1.0, last_err = 0.0;
+  double weight = 1.0, best = 0.0;
   int j = 0;
   std::vector<glm::dvec3> start, before_last;
   do {
     if (chebyshev) start = xp_;
+    const long bounded_before = bounded_corrections_;
     err = density_iteration();
     if (chebyshev) {
-      if (sv.chebyshev_restart && j > 0 && err > last_err) j = 0;
+      if (sv.chebyshev_restart && j > 0 && (err > 1.5 * best || bounded_corrections_ != bounded_before)) j = 0;
+      if (j == 0 || err < best) best = err;
       weight = j < sv.chebyshev_delay ? 1.0 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
       if (weight != 1.0) extrapolate(before_last, weight);
       before_last = start;
-      last_err = err;
       ++j;
     }
     ++k;

@@ -84,7 +84,7 @@ struct SolverSettings {
   // Chebyshev semi-iterative acceleration of the density solver's Jacobi iterations (Wang 2015;
   // docs/physics.md, "Chebyshev acceleration"): "none" is the paper's solver. rho is the
   // estimate of the Jacobi iteration's spectral radius, delay the plain iterations before it
-  // starts; restart: plain iterations again wherever the mean error rises.
+  // starts; restart: plain iterations again where the error grows or the trust region bites.
   std::string acceleration = "none";
   double chebyshev_rho = 0.95;
   int chebyshev_delay = 2;

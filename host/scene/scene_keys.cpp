@@ -276,10 +276,10 @@ Section<SolverSettings> solver_section() {
   d.integer("chebyshev_delay", &SolverSettings::chebyshev_delay, 1, INT_MAX, "",
             "plain Jacobi iterations before the Chebyshev weights start (Wang's S)");
   d.boolean("chebyshev_restart", &SolverSettings::chebyshev_restart,
-            "start the Chebyshev weights again, after `chebyshev_delay` plain iterations, wherever an iteration's "
-            "mean density error is above the last one's (an adaptive restart): the extrapolation is made for a "
-            "linear problem and amplifies what the inequality and the trust region change; false is Wang's "
-            "sequence unbroken, which blew up the 1M tall dam break at its second step");
+            "start the Chebyshev weights again, after `chebyshev_delay` plain iterations, wherever the mean density "
+            "error grows to 1.5 times its smallest since the last start or the trust region shortens a correction "
+            "(an adaptive restart, [physics.md](physics.md#chebyshev-acceleration)); false is Wang's sequence "
+            "unbroken, which blew up the 1M tall dam break at its second step");
   finish(s, SolverSettings{});
   return s;
 }
