@@ -9,6 +9,8 @@
 //   DFPBF_RANDOM_SCENES_PARTICLES=A:B fluid particles a scene (default 100:2000)
 //   DFPBF_RANDOM_SCENES_BACKEND=cpu|cuda  (default cpu; cuda reports skipped without a GPU)
 //   DFPBF_RANDOM_SCENES_STEPS=N       steps a run (default 60)
+//   DFPBF_RANDOM_SCENES_WARM=T        every position-based scene warm started with theta T
+//   DFPBF_RANDOM_SCENES_CHEBYSHEV=1   every position-based scene without dynamic bodies accelerated
 #include "engine/backend_factory.h"
 #include "engine/simulation.h"
 #include "random_scene.h"
@@ -135,6 +137,9 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
     // DFPBF_RANDOM_SCENES_WARM=theta: every position-based scene warm-started (DFSPH has its own).
     if (const char* w = std::getenv("DFPBF_RANDOM_SCENES_WARM"); w && scene.solver.method != "dfsph")
       scene.solver.warm_start = std::strtod(w, nullptr);
+    // DFPBF_RANDOM_SCENES_CHEBYSHEV=1: every position-based scene without dynamic bodies accelerated.
+    if (std::getenv("DFPBF_RANDOM_SCENES_CHEBYSHEV") && scene.solver.method != "dfsph" && !scene.has_dynamic_bodies())
+      scene.solver.acceleration = "chebyshev";
     const long n = static_cast<long>(test::sampled_fluid(scene));
     particles += n;
     fewest = fewest < 0 ? n : std::min(fewest, n);

@@ -68,12 +68,13 @@ using ShellResult = dfpbf::test::CommandResult;
 inline ShellResult shell(const std::string& cmd) { return dfpbf::test::run_shell(cmd); }
 
 bool on_path(const std::string& program) { return shell("command -v " + program + " >/dev/null").code == 0; }
-bool have_cv2() { return shell("python3 -c 'import cv2'").code == 0; }
+// `python`: the interpreter to ask (a test's own python3 wrapper, as its `run` will see it).
+bool have_cv2(const std::string& python = "python3") { return shell(python + " -c 'import cv2'").code == 0; }
 
 // Whether this OpenCV can open an MP4 writer at all for a file named *.mp4 (a build without a
 // video encoder cannot), asked independently of tools/make-video.py.
-bool cv2_writes_mp4() {
-  return shell("python3 -c \"import cv2, os, shutil, sys, tempfile\n"
+bool cv2_writes_mp4(const std::string& python = "python3") {
+  return shell(python + " -c \"import cv2, os, shutil, sys, tempfile\n"
                "d = tempfile.mkdtemp(); f = os.path.join(d, 'p.mp4')\n"
                "ok = any(cv2.VideoWriter(f, cv2.VideoWriter_fourcc(*c), 24, (16, 16)).isOpened() for c in ('avc1', 'mp4v'))\n"
                "shutil.rmtree(d)\n"
@@ -299,8 +300,12 @@ TEST(VideoCli, RunWritesEveryFrameAndAnH264Video) {
     EXPECT_NE(r.output.find(phrase), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(t / "out/video.mp4.partial"));
   if (!on_path("ffmpeg") || !on_path("ffprobe")) {
-    EXPECT_FALSE(fs::exists(t / "out/video.mp4"));
+    // Without ffmpeg the run goes through tools/make-video.py, which makes the video with
+    // OpenCV where Python has it (the GPU machine) and none elsewhere.
     EXPECT_NE(r.output.find("ffmpeg was not found"), std::string::npos) << r.output;
+    if (!on_path("ffmpeg")) {
+      EXPECT_EQ(fs::exists(t / "out/video.mp4"), have_cv2() && cv2_writes_mp4()) << r.output;
+    }
     GTEST_SKIP() << "ffmpeg/ffprobe not on the PATH: the video part is not checked";
   }
   ASSERT_TRUE(fs::exists(t / "out/video.mp4")) << r.output;
@@ -334,7 +339,13 @@ TEST(VideoCli, WithoutFfmpegRunUsesTheScriptAndNamesTheEncoder) {
   if (python.empty()) GTEST_SKIP() << "no python3";
   TempDir t;
   fs::create_directories(t / "bin");
-  fs::create_symlink(python.substr(0, python.find('\n')), t / "bin/python3");
+  // A script that runs this python3 by its own path, not a link to it: a virtual environment's
+  // python3 linked from elsewhere loses the environment (and its cv2), as on the GPU machine.
+  {
+    std::ofstream w(t / "bin/python3");
+    w << "#!/bin/sh\nexec '" << python.substr(0, python.find('\n')) << "' \"$@\"\n";
+  }
+  fs::permissions(t / "bin/python3", fs::perms::owner_all);
   std::ofstream(t / "tiny.json") << tiny_scene(0.05);
   const ShellResult r = shell("PATH=" + t / "bin" + " " + std::string(DFPBF_BINARY) + " run " + t / "tiny.json" +
                               " --backend cpu --quiet --fps 20 --width 64 --height 48 --out " + t / "out");
@@ -344,7 +355,7 @@ TEST(VideoCli, WithoutFfmpegRunUsesTheScriptAndNamesTheEncoder) {
   EXPECT_FALSE(fs::exists(t / "out/video.partial.mp4"));
   std::ifstream js(t / "out/run.json");
   const auto summary = nlohmann::json::parse(js);
-  if (have_cv2() && cv2_writes_mp4()) {
+  if (have_cv2(t / "bin/python3") && cv2_writes_mp4(t / "bin/python3")) {
     ASSERT_TRUE(fs::exists(t / "out/video.mp4")) << r.output;
     EXPECT_EQ(summary.at("video").get<std::string>(), "video.mp4");
     EXPECT_NE(r.output.find("through OpenCV"), std::string::npos) << r.output;
