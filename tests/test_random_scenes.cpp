@@ -11,6 +11,7 @@
 //   DFPBF_RANDOM_SCENES_STEPS=N       steps a run (default 60)
 //   DFPBF_RANDOM_SCENES_WARM=T        every position-based scene warm started with theta T
 //   DFPBF_RANDOM_SCENES_CHEBYSHEV=1   every position-based scene without dynamic bodies accelerated
+//                                     (=wang: without the restart)
 #include "engine/backend_factory.h"
 #include "engine/simulation.h"
 #include "random_scene.h"
@@ -138,8 +139,11 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
     if (const char* w = std::getenv("DFPBF_RANDOM_SCENES_WARM"); w && scene.solver.method != "dfsph")
       scene.solver.warm_start = std::strtod(w, nullptr);
     // DFPBF_RANDOM_SCENES_CHEBYSHEV=1: every position-based scene without dynamic bodies accelerated.
-    if (std::getenv("DFPBF_RANDOM_SCENES_CHEBYSHEV") && scene.solver.method != "dfsph" && !scene.has_dynamic_bodies())
+    if (const char* c = std::getenv("DFPBF_RANDOM_SCENES_CHEBYSHEV");
+        c && scene.solver.method != "dfsph" && !scene.has_dynamic_bodies()) {
       scene.solver.acceleration = "chebyshev";
+      scene.solver.chebyshev_restart = std::string(c) != "wang";
+    }
     const long n = static_cast<long>(test::sampled_fluid(scene));
     particles += n;
     fewest = fewest < 0 ? n : std::min(fewest, n);
