@@ -177,8 +177,8 @@ class CudaBackend final : public Backend {
       if (!chebyshev) return;
       solver_->advance_chebyshev(k, bound_.data(), config_.chebyshev_delay, config_.chebyshev_rho,
                                  config_.chebyshev_restart);
-      launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), 1.0f,
-                                      config_.clamp, solver_->chebyshev()}, "chebyshev", solver_->gate(k));
+      launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
+                                      solver_->chebyshev(), config_.clamp}, "chebyshev", solver_->gate(k));
     });
     return SolveResult{r.iterations, r.error, r.max};
   }

@@ -107,6 +107,35 @@ TEST(Chebyshev, ScheduleRestartsWhereTheErrorGrowsOrTheTrustRegionBites) {
   EXPECT_EQ(plain.count, 10);
 }
 
+// Where the restart fires (a second block dropped into the first: the trust region shortens
+// corrections in step 1), the engine's and the reference's restarts agree: within 0.05 r for 8
+// steps. The same run without the restart takes other iterations, so the restart did act.
+TEST(Chebyshev, RestartMatchesTheReferenceWhereTheTrustRegionBites) {
+  Scene s = tall_column("chebyshev");
+  s.fluid_blocks = {FluidBlock{Box{{0.0, 0.0, 0.0}, {0.5, 0.5, 0.6}}, {0.0, 0.0, 0.0}},
+                    FluidBlock{Box{{0.2, 0.0, 0.3}, {0.6, 0.5, 0.9}}, {0.0, 0.0, -1.0}}};
+  s.solver.max_correction = 0.05;
+  const InitialState st = sample_scene(s);
+  Simulation sim(s, test::make_cpu_backend(s, st));
+  reference::ReferenceSolver ref(s, st);
+  Scene wang = s;
+  wang.solver.chebyshev_restart = false;
+  Simulation unbroken(wang, test::make_cpu_backend(wang, st));
+  long bounded = 0;
+  double gap_to_unbroken = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    bounded += sim.step().bounded_corrections;
+    unbroken.step();
+    ref.step();
+    ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
+        << "step " << k + 1;
+    gap_to_unbroken = std::max(gap_to_unbroken, test::largest_gap(test::positions_by_id(sim.backend()),
+                                                                    test::positions_by_id(unbroken.backend())));
+  }
+  EXPECT_GT(bounded, 0) << "the trust region never bit: the scene does not test the restart";
+  EXPECT_GT(gap_to_unbroken, 1e-3 * s.particle_radius) << "the restart changed nothing";
+}
+
 // Where it does not apply, the loader says so, naming the file and the key.
 TEST(Chebyshev, RefusedWithDfsphAndWithDynamicBodies) {
   nlohmann::json j = test::scene_file::base();

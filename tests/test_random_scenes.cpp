@@ -141,8 +141,10 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
     // DFPBF_RANDOM_SCENES_CHEBYSHEV=1: every position-based scene without dynamic bodies accelerated.
     if (const char* c = std::getenv("DFPBF_RANDOM_SCENES_CHEBYSHEV");
         c && scene.solver.method != "dfsph" && !scene.has_dynamic_bodies()) {
+      const std::string how = c;
+      ASSERT_TRUE(how == "1" || how == "wang") << "DFPBF_RANDOM_SCENES_CHEBYSHEV=" << how << ": expected 1 or wang";
       scene.solver.acceleration = "chebyshev";
-      scene.solver.chebyshev_restart = std::string(c) != "wang";
+      scene.solver.chebyshev_restart = how == "1";
     }
     const long n = static_cast<long>(test::sampled_fluid(scene));
     particles += n;

@@ -311,6 +311,10 @@ TEST(SceneLoader, RangesOfSolverValues) {
   expect_json_error(j, {"key 'solver.warm_start_cap'", "expected a number >= 0", "got -0.01"});
   EXPECT_EQ(parse(base()).solver.warm_start_cap, 0.02) << "absent: a 2 % cap";
   j = base();
+  j["solver"]["chebyshev_restart"] = "yes";
+  expect_json_error(j, {"key 'solver.chebyshev_restart'", "expected true or false"});
+  EXPECT_TRUE(parse(base()).solver.chebyshev_restart) << "absent: the restart on";
+  j = base();
   j["solver"]["viscosity"] = -1;
   expect_json_error(j, {"key 'solver.viscosity'", "expected a number >= 0", "got -1"});
   j = base();

@@ -107,18 +107,17 @@ struct AddScaledPhase {
 
 // Chebyshev acceleration (chebyshev.cuh), after an iteration's ApplyCorrectionPhase: x* from
 // its update and the positions of the iteration before last; `before_last` then takes the
-// positions this iteration started from (`start`), for the next. The weight is `weight`, or
-// where `schedule` is set (the CUDA backend, whose host does not wait for the errors) the
-// schedule's, advanced on the device before this runs.
+// positions this iteration started from (`start`), for the next. The weight is the schedule's,
+// advanced (chebyshev_advance) before this runs: on the host for the CPU backend, on the device
+// for the CUDA backend, whose host does not wait for the errors.
 struct ChebyshevPhase {
   Vec3* xp;
   Vec3* before_last;
   const Vec3* start;
-  float weight;
+  const ChebyshevSchedule* schedule;
   ContainerClamp clamp;
-  const ChebyshevSchedule* schedule = nullptr;
   DFPBF_HD void operator()(uint32_t i) const {
-    xp[i] = chebyshev_position(xp[i], before_last[i], schedule ? schedule->weight : weight, clamp);
+    xp[i] = chebyshev_position(xp[i], before_last[i], schedule->weight, clamp);
     before_last[i] = start[i];
   }
 };

@@ -40,7 +40,7 @@ struct EngineConfig {
   // Chebyshev acceleration of the density solver (chebyshev.cuh): rho of Wang's weights, 0 off.
   float chebyshev_rho = 0.0f;
   int chebyshev_delay = 2;
-  bool chebyshev_restart = true;  // restart the weights where the error rises (chebyshev_advance)
+  bool chebyshev_restart = true;  // restart where the error grows or the trust region bites (chebyshev_advance)
   // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
   // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
   bool collect_body_forces = false;

@@ -147,9 +147,9 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   const double error = n > 0 ? s.sum / static_cast<double>(n) : 0.0;
   correct_positions(lambda_.data(), p.scorr, p.omega);
   if (chebyshev) {
-    const float w = chebyshev_advance(chebyshev_, error, bound_count_, config_.chebyshev_delay,
-                                      config_.chebyshev_rho, config_.chebyshev_restart);
-    parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), w,
+    chebyshev_advance(chebyshev_, error, bound_count_, config_.chebyshev_delay, config_.chebyshev_rho,
+                      config_.chebyshev_restart);
+    parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), &chebyshev_,
                                    config_.clamp});
   }
   return DensityIterationResult{error, n > 0 ? s.max : 1.0};
