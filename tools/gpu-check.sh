@@ -24,7 +24,9 @@
 #   and figures in full mode (tools/reproduce.py --backend cuda) into $OUT/reproduce, only the
 #   frames its figures show kept; the plots need matplotlib, which the GPU machine lacks: fetch
 #   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is; chebyshev
-#   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated)
+#   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated;
+#   paper1m the same three solvers on the paper's (corrected) dam break and Figure 9's wind block
+#   at 1.0M particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -36,7 +38,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev)
+known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -301,7 +303,7 @@ fi
 
 if has reproduce; then
   python3 tools/reproduce.py --backend cuda --bin $BIN --out "$OUT/reproduce" --report "$OUT/reproduce/REPRODUCTION.md" \
-    --prune-frames >"$OUT/reproduce.log" 2>&1
+    ${REPRODUCE_PARTS:+--parts "$REPRODUCE_PARTS"} --prune-frames >"$OUT/reproduce.log" 2>&1
   note "reproduce (full mode): rc $? ($OUT/reproduce/REPRODUCTION.md), $(grep -c '\] .* failed (' "$OUT/reproduce.log") failed runs"
   grep -E 'failed|unavailable' "$OUT/reproduce.log" | head -20
 fi
@@ -338,6 +340,25 @@ fi
 has wind1m15s && stress_run wind-1m-15s scenes/wind_block_x18_z05.json --set particle_radius=0.010638298
 # The 9.8M dam break (the tall 73.4k block at r = 0.005) past step 53, where it used to blow up.
 has tall10m && stress_run tall-10m-70steps scenes/tall_dam_break_73k.json --set particle_radius=0.005 --steps 70
+
+if has paper1m; then
+  # Issue 19: the paper's (corrected) dam break and Figure 9's wind block (its wind blowing in its
+  # pulses) at 1.0M particles, plain, Chebyshev, and Chebyshev with the warm start (as the chebyshev stage).
+  for s in dam_break_73k wind_block_x18_z05; do
+    for a in none chebyshev warm; do
+      extra=(--set solver.acceleration=$a)
+      [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
+      $BIN bench scenes/$s.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
+        "${extra[@]}" --csv "$OUT/bench-cuda-1m-$s-$a.csv" >"$OUT/bench-cuda-1m-$s-$a.log" 2>&1 &&
+        note "$(bench_line 1m-$s-$a "$OUT/bench-cuda-1m-$s-$a.csv")" ||
+        note "1m $s $a: FAILED ($(tail -2 "$OUT/bench-cuda-1m-$s-$a.log" | tr '\n' ' '))"
+    done
+  done
+  # The whole 15 s of the wind block at 1.0M (the target: it runs, within 5 ms a step), with the
+  # fastest of the three at 1M on the tall column.
+  stress_run wind-1m-15s-warm scenes/wind_block_x18_z05.json --set particle_radius=0.010638298 \
+    --set solver.acceleration=chebyshev --set solver.warm_start=0.5
+fi
 
 if has bodies; then
   mkdir -p "$OUT/bodies"
