@@ -88,6 +88,7 @@ add_library(dfpbf_engine STATIC
   host/engine/cuda_tuning.cpp
   host/engine/backend_factory.cpp
   host/engine/boundary_set.cpp
+  host/engine/body_surfaces.cpp
   host/engine/rigid_bodies.cpp
   host/engine/rigid_contacts.cpp
   host/engine/method_registry.cpp
@@ -103,7 +104,8 @@ if(DFPBF_HAVE_CUDA)
   target_sources(dfpbf_engine PRIVATE cuda/device_query.cu cuda/counting_sort_grid.cu cuda/cuda_backend.cu
                                     cuda/solve_control.cu cuda/render_attributes.cu
                                     cuda/perlin_noise_device.cu cuda/body_impulse_sum.cu
-                                    cuda/rigid_boundary_device.cu cuda/dfsph_device.cu
+                                    cuda/rigid_boundary_device.cu
+                                    cuda/body_surfaces_device.cu cuda/dfsph_device.cu
                                     cuda/diffuse_device.cu cuda/cuda_backend_memory.cu
                                     cuda/bare_neighbour_timing.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)

@@ -8,6 +8,7 @@
 
 #include "cuda/bare_neighbour_timing.cuh"
 #include "cuda/body_impulse_sum.cuh"
+#include "cuda/body_surfaces_device.cuh"
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/device_buffer.cuh"
 #include "cuda/core/device_transfer.cuh"
@@ -17,6 +18,7 @@
 #include "cuda/diffuse_device.cuh"
 #include "cuda/launch_per_particle.cuh"
 #include "cuda/ordered_reduction.cuh"
+#include "cuda/phases/body_clamp_phase.cuh"
 #include "cuda/phases/dfsph_phases.cuh"
 #include "cuda/phases/grid_phases.cuh"
 #include "cuda/phases/neighbour_row_phases.cuh"
@@ -83,12 +85,13 @@ class CudaBackend final : public Backend {
     upload(bv_, b.v, stream_);
     upload(bvol_, b.volume, stream_);
     upload(bbody_, b.body, stream_);
-    upload(bsurface_, b.to_surface, stream_);
     upload(boundary_cell_start_, b.cell_start, stream_);
     boundary_moving_ = b.moving;
     body_count_ = b.body_count;
     impulse_sum_.reset(body_count_, stream_);
     if (body_count_ > 1) rigid_.keep_rest(boundary_arrays(), body_count_, stream_);
+    surfaces_.upload(b.surfaces.get(), body_count_, stream_);
+    posed_ = false;
   }
 
   void set_body_poses(const std::vector<BodyPose>& poses) override {
@@ -101,6 +104,7 @@ class CudaBackend final : public Backend {
       throw std::runtime_error("boundary particle " + std::to_string(outside) + " of body " + std::to_string(body) +
                                " left the grid");
     boundary_moving_ = true;
+    posed_ = true;
   }
 
   void predict(float dt) override {
@@ -240,18 +244,16 @@ class CudaBackend final : public Backend {
 
   void accumulate_body_impulses(float dt) override;
   void clamp_to_bodies(float dt) override {
-    if (config_.body_clamp_margin <= 0.0f || bsurface_.size() != bx_.size() || n_ == 0) return;
+    if (config_.body_clamp_margin <= 0.0f || surfaces_.empty() || n_ == 0) return;
     const bool keep = config_.collect_body_forces;
     if (keep) {
       push_.grow(n_);
       push_body_.grow(n_);
       pushed_ = true;
     }
-    launch_.each(n_,
-                 BodyClampPhase{neighbourhood(), xp_.data(), x_.data(), bsurface_.data(), bbody_.data(),
-                                config_.body_clamp_margin, config_.particle_radius, dt, keep ? push_.data() : nullptr,
-                                keep ? push_body_.data() : nullptr},
-                 "body_clamp");
+    const BodyPose* poses = posed_ ? rigid_.poses() : surfaces_.rest_poses();
+    launch_.each(n_, BodyClampPhase{xp_.data(), x_.data(), surfaces_.view(), poses, config_.body_clamp_margin, dt,
+                                    keep ? push_.data() : nullptr, keep ? push_body_.data() : nullptr}, "body_clamp");
   }
   std::vector<BodyImpulse> take_body_impulses() override {
     if (!config_.collect_body_forces) return {};
@@ -352,7 +354,7 @@ class CudaBackend final : public Backend {
   };
 
   void check_fits(std::size_t boundary_particles) const;
-  DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_, &bsurface_}; }
+  DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_}; }
   void allocate_fluid(const FluidState& fluid);
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions);
 
@@ -439,12 +441,14 @@ class CudaBackend final : public Backend {
   DiffuseDevice diffuse_;                                 // the water style's spray, foam and bubbles
   DeviceBuffer<Vec3> chebyshev_start_, chebyshev_before_last_;  // Chebyshev acceleration (cpu_backend.h)
   // The boundary (backend.h, BoundarySet).
-  DeviceBuffer<Vec3> bx_, bv_, bsurface_;
+  DeviceBuffer<Vec3> bx_, bv_;
   DeviceBuffer<float> bvol_;
   DeviceBuffer<uint32_t> bbody_, boundary_cell_start_;
   bool boundary_moving_ = false;
   uint32_t body_count_ = 1;
   RigidBoundaryDevice rigid_;        // where bodies move (set_body_poses)
+  DeviceBodySurfaces surfaces_;      // the body clamp's meshes; rigid_'s poses once a body moved (posed_)
+  bool posed_ = false;
   BodyImpulseSum impulse_sum_;       // the fluid's impulse on each body, on the device
   DeviceBuffer<Vec3> impulse_, moment_;  // per fluid particle, for one body at a time
   DeviceBuffer<Vec3> push_;              // the body clamp's pushes of the sub-step (cpu_backend.h)
@@ -574,8 +578,8 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
                       bound_.bytes() + solver_->bytes() + rigid_.bytes() + impulse_sum_.bytes() +
-                      diffuse_.bytes() + dfsph_.bytes();
-  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &bsurface_, &impulse_, &moment_, &push_,
+                      diffuse_.bytes() + dfsph_.bytes() + surfaces_.bytes();
+  for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &impulse_, &moment_, &push_,
                         &chebyshev_start_, &chebyshev_before_last_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
                         &fluid_indices_, &boundary_indices_, &push_body_})

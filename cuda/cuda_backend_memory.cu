@@ -17,7 +17,7 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
                            + 3 * sizeof(uint32_t)                  // keys, rank, permutation
                            + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
                            + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
-  const double per_boundary = 3 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, to_surface, volume, body
+  const double per_boundary = 2 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, volume, body
   const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
 }

@@ -31,8 +31,6 @@ void RigidBoundaryDevice::keep_rest(const DeviceBoundaryArrays& a, uint32_t bodi
   copy_device(rest_x_, *a.x, stream);
   copy_device(rest_volume_, *a.volume, stream);
   copy_device(rest_body_, *a.body, stream);
-  copy_device(rest_surface_, *a.to_surface, stream);
-  placed_surface_.resize(rest_surface_.size());
   placed_x_.resize(rest_x_.size());
   placed_v_.resize(rest_x_.size());
   poses_.resize(bodies);
@@ -54,10 +52,7 @@ bool RigidBoundaryDevice::move(const GridGeometry& grid, const std::vector<BodyP
   std::copy(poses.begin(), poses.end(), host_poses_);
   DFPBF_CUDA_CHECK(cudaMemcpyAsync(poses_.data(), host_poses_, poses.size() * sizeof(BodyPose), cudaMemcpyHostToDevice,
                                    stream));
-  const bool surfaces = rest_surface_.size() == n && n > 0;
-  launch.each(n,
-              RigidBoundaryPhase{rest_x_.data(), rest_body_.data(), poses_.data(), placed_x_.data(), placed_v_.data(),
-                                 surfaces ? rest_surface_.data() : nullptr, surfaces ? placed_surface_.data() : nullptr},
+  launch.each(n, RigidBoundaryPhase{rest_x_.data(), rest_body_.data(), poses_.data(), placed_x_.data(), placed_v_.data()},
               "rigid_boundary");
   grid_.sort(grid, placed_x_.data(), n, fault_.data(), stream);
   DFPBF_CUDA_CHECK(cudaMemcpyAsync(host_fault_, fault_.data(), sizeof(uint32_t), cudaMemcpyDeviceToHost, stream));
@@ -72,7 +67,6 @@ bool RigidBoundaryDevice::move(const GridGeometry& grid, const std::vector<BodyP
   launch.each(n, GatherPhase<Vec3>{perm, placed_v_.data(), a.v->data()}, "gather_boundary_v");
   launch.each(n, GatherPhase<float>{perm, rest_volume_.data(), a.volume->data()}, "gather_boundary_volume");
   launch.each(n, GatherPhase<uint32_t>{perm, rest_body_.data(), a.body->data()}, "gather_boundary_body");
-  if (surfaces) launch.each(n, GatherPhase<Vec3>{perm, placed_surface_.data(), a.to_surface->data()}, "gather_boundary_to_surface");
   a.cell_start->resize(grid.cell_count() + 1);
   DFPBF_CUDA_CHECK(cudaMemcpyAsync(a.cell_start->data(), grid_.cell_start(), (grid.cell_count() + 1) * sizeof(uint32_t),
                                    cudaMemcpyDeviceToDevice, stream));
@@ -80,8 +74,7 @@ bool RigidBoundaryDevice::move(const GridGeometry& grid, const std::vector<BodyP
 }
 
 std::size_t RigidBoundaryDevice::bytes() const {
-  return rest_x_.bytes() + placed_x_.bytes() + placed_v_.bytes() + rest_surface_.bytes() + placed_surface_.bytes() +
-         rest_volume_.bytes() + rest_body_.bytes() +
+  return rest_x_.bytes() + placed_x_.bytes() + placed_v_.bytes() + rest_volume_.bytes() + rest_body_.bytes() +
          poses_.bytes() + fault_.bytes() + grid_.bytes();
 }
 

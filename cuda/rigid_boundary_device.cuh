@@ -22,7 +22,6 @@ struct DeviceBoundaryArrays {
   DeviceBuffer<float>* volume;
   DeviceBuffer<uint32_t>* body;
   DeviceBuffer<uint32_t>* cell_start;
-  DeviceBuffer<Vec3>* to_surface;  // empty where the set has none
 };
 
 class RigidBoundaryDevice {
@@ -40,10 +39,12 @@ class RigidBoundaryDevice {
   bool move(const GridGeometry& grid, const std::vector<BodyPose>& poses, const ParticleLauncher& launch,
             const DeviceBoundaryArrays& a, cudaStream_t stream, uint32_t* outside, uint32_t* outside_body);
   std::size_t bytes() const;
+  // The poses of the last move(), on the device, indexed by body id (the body clamp reads them).
+  const BodyPose* poses() const { return poses_.data(); }
 
  private:
   uint32_t bodies_ = 0;
-  DeviceBuffer<Vec3> rest_x_, placed_x_, placed_v_, rest_surface_, placed_surface_;
+  DeviceBuffer<Vec3> rest_x_, placed_x_, placed_v_;
   DeviceBuffer<float> rest_volume_;
   DeviceBuffer<uint32_t> rest_body_, fault_;
   DeviceBuffer<BodyPose> poses_;

@@ -2,6 +2,7 @@
 // engine's CPU backend made from them.
 #pragma once
 
+#include "engine/backend_factory.h"
 #include "engine/cpu_backend.h"
 #include "engine/methods/step_phases.h"
 #include "engine/point_conversion.h"
@@ -45,13 +46,10 @@ inline std::vector<glm::dvec3> to_dvec3s(const std::vector<Vec3>& in) {
 // The boundary with its body ids (all the container's where the state has none).
 inline std::unique_ptr<CpuBackend> make_cpu_backend(const Scene& scene, const InitialState& st) {
   const EngineConfig config = make_engine_config(scene);
-  std::vector<uint32_t> body = st.boundary_bodies;
-  if (body.size() != st.boundary_positions.size()) body.clear();
-  std::vector<Vec3> to_surface = to_vec3s(st.boundary_to_surface);
-  if (to_surface.size() != st.boundary_positions.size()) to_surface.clear();
-  return std::make_unique<CpuBackend>(
-      config, FluidState{to_vec3s(st.fluid_positions), to_vec3s(st.fluid_velocities)},
-      prepare_boundary(config, BoundaryInput{to_vec3s(st.boundary_positions), {}, std::move(body), std::move(to_surface)}));
+  BoundaryInput in = boundary_input(config, st);
+  if (in.body.size() != in.x.size()) in.body.clear();
+  return std::make_unique<CpuBackend>(config, FluidState{to_vec3s(st.fluid_positions), to_vec3s(st.fluid_velocities)},
+                                      prepare_boundary(config, in));
 }
 
 // With the scene's rigid bodies attached.

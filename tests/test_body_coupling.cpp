@@ -94,10 +94,10 @@ struct Settled {
 };
 
 // The pool with the cube held still for `settle` seconds (a static body), so that the water around
-// it is at rest, then the cube let go (dynamic) from that state. Held without the body clamp
-// (docs/physics.md, step 4.7): with the clamp's first form, which gave a pushed particle the
-// velocity of its push, the water settled against the clamp, and the cube let go sank 0.18 m
-// before the water caught up. (Not measured again with today's clamp.)
+// it is at rest, then the cube let go (dynamic) from that state, the body clamp (docs/physics.md,
+// step 4.7) on throughout. (The clamp's first form gave a pushed particle the velocity of its
+// push: the water settled against it, and the cube let go sank 0.18 m before the water caught
+// up, so the cube was held without the clamp; today's clamp only stops a particle's approach.)
 // A backend of the kind named: "cpu" or "cuda".
 std::unique_ptr<Backend> backend_of(const std::string& kind, const Scene& s, const InitialState& st) {
   if (kind == "cuda") return test::make_gpu(s, st);
@@ -110,7 +110,6 @@ Simulation released_cube(const Scene& s, double settle, const std::string& backe
     Scene held = s;
     held.bodies[0].dynamic = false;
     InitialState held_state = sample_scene(held);
-    held_state.boundary_to_surface.clear();
     Simulation pre(held, backend_of(backend, held, held_state));
     pre.attach_bodies(held_state);
     for (long n = 0; n < std::lround(settle / s.time.dt); ++n) pre.step();

@@ -79,14 +79,11 @@ struct RigidBoundaryPhase {
   const BodyPose* poses;
   Vec3* x;
   Vec3* v;
-  const Vec3* n0 = nullptr;  // to_surface as given (BoundarySet); null: the set has none
-  Vec3* n = nullptr;
   DFPBF_HD void operator()(uint32_t b) const {
     const BodyPose& p = poses[body[b]];
     const Vec3 xb = posed_position(p, x0[b]);
     x[b] = xb;
     v[b] = posed_velocity(p, xb);
-    if (n0) n[b] = posed_direction(p, n0[b]);
   }
 };
 

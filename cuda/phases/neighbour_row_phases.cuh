@@ -8,7 +8,6 @@
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/artificial_viscosity.cuh"
-#include "cuda/physics/body_clamp.cuh"
 #include "cuda/physics/boundary_reaction.cuh"
 #include "cuda/physics/density_constraint.cuh"
 #include "cuda/physics/divergence_constraint.cuh"
@@ -140,32 +139,6 @@ struct BoundaryReactionPhase {
     }
     impulse[i] = r.impulse;
     moment[i] = r.moment;
-  }
-};
-
-// Step 4.7 (body_clamp.cuh): x*_i moved out of the rigid bodies, x_i with it less dt dv, so that
-// step 5's velocity (x*_i - x_i) / dt is the particle's velocity plus dv. Where `push` is set
-// (forces collected) dt dv and its body are kept for BoundaryReactionPhase, one a sub-step.
-struct BodyClampPhase {
-  Neighbourhood nb;  // nb.x is xp
-  Vec3* xp;
-  Vec3* x;
-  const Vec3* to_surface;
-  const uint32_t* boundary_body;
-  float margin, reach, dt;
-  Vec3* push;
-  uint32_t* push_body;
-  DFPBF_HD void operator()(uint32_t i) const {
-    const Vec3 vi = (1.0f / dt) * (xp[i] - x[i]);
-    const BodyPush p = body_clamp_push(i, nb, to_surface, boundary_body, margin, reach, vi);
-    if (p.body != kNoBody) {
-      xp[i] += p.dx;
-      x[i] += p.dx - dt * p.dv;
-    }
-    if (push) {
-      push[i] = dt * p.dv;
-      push_body[i] = p.body;
-    }
   }
 };
 

@@ -1,29 +1,28 @@
 // The fluid kept outside the rigid bodies (docs/physics.md, step 4.7): their collision response,
 // as the container clamp is the walls'. A single layer of boundary particles pushes through its
 // density terms only, and a wave that hits a body hard leaves particles between or behind its
-// samples. After the density solve, a body particle b near fluid particle i in its boundary row
-// stands for the body's surface there (which one: body_clamp_push): f_b, its to_surface, runs
-// from x_b to its mesh face along the face's outward normal n_b (|f_b| is about the layer's
-// inset), so the face is the plane (x - x_b) . n_b = |f_b|. Where x*_i lies inside that plane or
-// less than the margin beyond it, it moves out along n_b to the margin. A margin of 0.05 r keeps a clamped centre
-// clearly outside the mesh despite float rounding and the curvature between samples (on the
-// lifebuoy's saddle-shaped inner side a centre just outside the nearest sample's plane was
-// 4e-5 m inside the mesh); water under load keeps about 0.65 r out of the face, so the clamp
-// touches only what the density solve let in. A zero f_b (the container's particles) means no
-// clamp there.
+// samples. After the density solve, each fluid centre x*_i within the band of a body's mesh is
+// measured against the mesh itself (surface_distance.cuh: the exact signed distance in the
+// body's rest frame); where it lies inside the mesh or less than the margin outside it, it moves
+// out along the surface's outward direction there to the margin. A margin of 0.05 r keeps a
+// clamped centre clearly outside despite float rounding; water under load keeps about 0.65 r out
+// of the mesh, so the clamp touches only what the density solve let in.
+// (The clamp before this one stood each body sample's face plane for the surface, which is the
+// surface only near the sample: it left centres up to 0.12 r inside the lifebuoy's inner ring,
+// whose faces meet at concave edges, 0.74 r inside the lighthouse, and moved water that stood
+// outside the hull and the lighthouse: BodyClamp.KeepsTheWaterBeside*.)
 // The move is a projection, not a force: the particle's start moves with it, so its velocity this
-// step is what it was, less the part that ran into the face relative to the body (an inelastic
-// contact: dv = -min(0, (v_i - v_b) . n_b) n_b). That velocity change is the momentum m dv the
-// fluid takes from the body; BoundaryReactionPhase adds its reaction to the body's impulse. (The
-// first clamp gave the particle the velocity of its move, dx / dt, and the body its reaction
-// -m dx / dt: a stiff contact felt a step late, which made floating bodies bounce, so it was kept
-// off dynamic bodies, and the water that got into the lifebuoy stayed there.)
+// step is what it was, less the part that ran into the surface relative to the body there (an
+// inelastic contact: dv = -min(0, (v_i - v_b) . n) n). That velocity change is the momentum m dv
+// the fluid takes from the body; BoundaryReactionPhase adds its reaction to the body's impulse.
+// (The first clamp gave the particle the velocity of its move, dx / dt, and the body its reaction
+// -m dx / dt: a stiff contact felt a step late, which made floating bodies bounce.)
 #pragma once
 
 #include "cuda/core/host_device.cuh"
 #include "cuda/core/vec3.cuh"
-#include "cuda/physics/neighbour_lanes.cuh"
-#include "cuda/physics/neighbourhood.cuh"
+#include "cuda/physics/rigid_pose.cuh"
+#include "cuda/physics/surface_distance.cuh"
 
 #include <cstdint>
 
@@ -37,63 +36,43 @@ struct BodyPush {
   uint32_t body = kNoBody;    // the body pushed against; kNoBody where nothing moved
 };
 
-// How far x_i lies out of sample b's face: the plane (x - x_b) . n_b = |f_b|.
-DFPBF_HD inline float out_of_face(Vec3 xi, Vec3 xb, Vec3 f) {
-  const float offset = sqrtf(length_squared(f));
-  return dot(xi - xb, (1.0f / offset) * f) - offset;
+// x in the rest frame of the body posed by p (the inverse of posed_position: R^T (x - t)).
+DFPBF_HD inline Vec3 rest_position(const BodyPose& p, Vec3 x) {
+  const Vec3 d = x - p.translation;
+  return p.row[0] * d.x + p.row[1] * d.y + p.row[2] * d.z;
 }
 
-// `to_surface` and `boundary_body` are the boundary set's (grid order); the container (body 0)
-// has its own clamp. `vi` is particle i's velocity this step, (x*_i - x_i) / dt. The nearest is
-// the first of equal distances in the row's order. Near an edge the nearest sample may be one of
-// the other face's, whose plane runs through the water beside the body: a particle there, well
-// outside, lay a third of r inside that plane, and pushing it round the edge shook a dynamic cube
-// at 0.1 m/s on the floor. So the face is that of the sample, among the nearest's body's within
-// `reach` (r) more than the nearest's distance, that leaves x_i furthest out, counting only the
-// samples on or behind the nearest's plane whose normal turns less than about 95 degrees from
-// the nearest's: where the surface turns away from the water (a convex edge or curve) the body
-// is the intersection of its faces' half-spaces, and a point is in it only if inside all of them.
-// Samples in front of that plane (a concave corner, where the body is the union) do not count:
-// the nearest's face decides there. Nor does the far side of a sharper edge: the hull's skin
-// curves, and 1.3 r from its sample the plane of the other side of the keel's V (normals 104
-// degrees apart) ran 0.14 r off the mesh and left a particle 0.085 r deep in the hull "outside".
-DFPBF_HD inline BodyPush body_clamp_push(uint32_t i, const Neighbourhood& nb, const Vec3* to_surface,
-                                         const uint32_t* boundary_body, float margin, float reach, Vec3 vi) {
-  const Vec3 xi = nb.x[i];
-  float best = 3.4e38f;
-  uint32_t nearest = kNoBody;
-  for_each_neighbour(nb.boundary, i, SingleLane{}, [&](uint32_t b) {
-    if (boundary_body[b] == 0) return;
-    const float d2 = length_squared(xi - nb.boundary_x[b]);
-    if (d2 < best) {
-      best = d2;
-      nearest = b;
-    }
-  });
+constexpr int kBodyClampPasses = 3;
+
+// The push of fluid centre xi (velocity vi this step) out of every body, in body order; poses
+// are indexed by body id. Each body measures again after its push, up to kBodyClampPasses
+// times: near a concave edge or corner a push out of one face can end less than the margin from
+// the other (or, where the faces meet at less than a right angle, inside it). Where two bodies
+// push one centre in one step (water caught between them), both moves and velocity changes add,
+// and `body` names the last, which takes their sum.
+DFPBF_HD inline BodyPush body_clamp_push(Vec3 xi, Vec3 vi, const BodySurfacesView& s, const BodyPose* poses,
+                                         float margin) {
   BodyPush p;
-  if (nearest == kNoBody || !(length_squared(to_surface[nearest]) > 0.0f)) return p;
-  const Vec3 x0 = nb.boundary_x[nearest], f0 = to_surface[nearest];
-  const uint32_t body = boundary_body[nearest];
-  const float within = sqrtf(best) + reach;
-  uint32_t face = nearest;
-  float s = out_of_face(xi, x0, f0);
-  for_each_neighbour(nb.boundary, i, SingleLane{}, [&](uint32_t b) {
-    if (b == nearest || boundary_body[b] != body || !(length_squared(to_surface[b]) > 0.0f)) return;
-    if (length_squared(xi - nb.boundary_x[b]) > within * within || dot(nb.boundary_x[b] - x0, f0) > 0.0f) return;
-    if (dot(to_surface[b], f0) < -0.1f * sqrtf(length_squared(to_surface[b]) * length_squared(f0))) return;
-    const float sb = out_of_face(xi, nb.boundary_x[b], to_surface[b]);
-    if (sb > s) {
-      s = sb;
-      face = b;
+  for (uint32_t k = 0; k < s.count; ++k) {
+    const BodyPose& pose = poses[s.grids[k].body];
+    for (int pass = 0; pass < kBodyClampPasses; ++pass) {
+      const Vec3 x0 = rest_position(pose, xi);
+      const SurfacePoint sp = nearest_surface_point(s, k, x0);
+      if (!sp.found || sp.distance >= margin) break;
+      // To the margin out from the surface point, along the outward direction there.
+      const Vec3 n = posed_direction(pose, sp.outward);
+      const Vec3 dx = posed_direction(pose, sp.closest + margin * sp.outward - x0);
+      xi += dx;
+      p.dx += dx;
+      const Vec3 vb = posed_velocity(pose, posed_position(pose, sp.closest));
+      const float approach = dot(vi - vb, n);
+      if (approach < 0.0f) {
+        p.dv += (-approach) * n;
+        vi += (-approach) * n;
+      }
+      p.body = s.grids[k].body;
     }
-  });
-  if (s >= margin) return p;
-  const Vec3 n = (1.0f / sqrtf(length_squared(to_surface[face]))) * to_surface[face];
-  p.dx = (margin - s) * n;
-  const Vec3 vb = nb.boundary_v ? nb.boundary_v[face] : Vec3{0.0f, 0.0f, 0.0f};
-  const float approach = dot(vi - vb, n);
-  if (approach < 0.0f) p.dv = (-approach) * n;
-  p.body = body;
+  }
   return p;
 }
 

@@ -22,7 +22,7 @@ DFPBF_HD inline Vec3 posed_position(const BodyPose& p, Vec3 x0) {
   return Vec3{dot(p.row[0], x0), dot(p.row[1], x0), dot(p.row[2], x0)} + p.translation;
 }
 
-// A vector fixed in the body (a boundary particle's to_surface) turned with it.
+// A vector fixed in the body (a surface normal of its mesh) turned with it.
 DFPBF_HD inline Vec3 posed_direction(const BodyPose& p, Vec3 n0) {
   return Vec3{dot(p.row[0], n0), dot(p.row[1], n0), dot(p.row[2], n0)};
 }

@@ -12,10 +12,12 @@
 #include "cuda/physics/sph_kernel.cuh"
 #include "cuda/physics/stop_rule.cuh"
 #include "cuda/physics/wind_field.cuh"
+#include "engine/body_surfaces.h"
 #include "engine/step_report.h"
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,7 +64,9 @@ struct BoundarySet {
   std::vector<Vec3> v;
   std::vector<float> volume;
   std::vector<uint32_t> body;        // the body each particle belongs to; 0 is the container
-  std::vector<Vec3> to_surface;      // empty, or one a particle: InitialState::boundary_to_surface
+  // The bodies' meshes for the body clamp (body_surfaces.h); null or empty: no clamp. Shared, as
+  // it stays the same while the bodies move.
+  std::shared_ptr<const BodySurfaces> surfaces;
   std::vector<uint32_t> cell_start;  // cell_count() + 1 entries
   uint32_t body_count = 1;
   bool moving = false;               // some v != 0: the velocity solver reads v

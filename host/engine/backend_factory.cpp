@@ -20,14 +20,24 @@ GpuQuery query_gpus() {
 }
 #endif
 
+BoundaryInput boundary_input(const EngineConfig& config, const InitialState& initial) {
+  BoundaryInput in{to_vec3s(initial.boundary_positions), {}, initial.boundary_bodies, nullptr};
+  if (config.body_clamp_margin > 0.0f && !initial.bodies.empty()) {
+    std::vector<BodyMesh> meshes;
+    for (std::size_t k = 0; k < initial.bodies.size(); ++k)
+      meshes.push_back(BodyMesh{static_cast<uint32_t>(k + 1), &initial.bodies[k].mesh});
+    in.surfaces = std::make_shared<const BodySurfaces>(build_body_surfaces(meshes, 2.0f * config.particle_radius));
+  }
+  return in;
+}
+
 namespace {
 FluidState fluid_state(const InitialState& initial) {
   return FluidState{to_vec3s(initial.fluid_positions), to_vec3s(initial.fluid_velocities)};
 }
 
 BoundarySet container_boundary(const EngineConfig& config, const InitialState& initial) {
-  return prepare_boundary(config, BoundaryInput{to_vec3s(initial.boundary_positions), {}, initial.boundary_bodies,
-                                                to_vec3s(initial.boundary_to_surface)});
+  return prepare_boundary(config, boundary_input(config, initial));
 }
 
 std::unique_ptr<Backend> make_cpu(const Scene& scene, const InitialState& initial) {

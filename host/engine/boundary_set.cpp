@@ -11,9 +11,8 @@ namespace dfpbf {
 
 BoundarySet prepare_boundary(const EngineConfig& config, const BoundaryInput& input) {
   const std::size_t n = input.x.size();
-  if ((!input.v.empty() && input.v.size() != n) || (!input.body.empty() && input.body.size() != n) ||
-      (!input.to_surface.empty() && input.to_surface.size() != n))
-    throw std::invalid_argument("prepare_boundary: positions, velocities, body ids and surface offsets differ in count");
+  if ((!input.v.empty() && input.v.size() != n) || (!input.body.empty() && input.body.size() != n))
+    throw std::invalid_argument("prepare_boundary: positions, velocities and body ids differ in count");
   CountingSortGridCpu grid;
   const long outside = grid.sort(config.grid, input.x);
   if (outside >= 0) throw std::runtime_error("boundary particle " + std::to_string(outside) + " lies outside the grid");
@@ -24,7 +23,7 @@ BoundarySet prepare_boundary(const EngineConfig& config, const BoundaryInput& in
   else gather(perm, input.v, b.v);
   if (input.body.empty()) b.body.assign(n, 0u);
   else gather(perm, input.body, b.body);
-  if (!input.to_surface.empty()) gather(perm, input.to_surface, b.to_surface);
+  if (input.surfaces && !input.surfaces->empty()) b.surfaces = input.surfaces;
   b.cell_start = grid.cell_start();
   b.volume.resize(n);
   const GridView view{config.grid, b.x.data(), b.cell_start.data()};
@@ -42,10 +41,8 @@ BoundarySet posed_boundary(const EngineConfig& config, const BoundarySet& rest, 
     throw std::invalid_argument("set_body_poses: " + std::to_string(poses.size()) + " poses for " +
                                 std::to_string(rest.body_count) + " bodies");
   const std::size_t n = rest.x.size();
-  std::vector<Vec3> x(n), v(n), to_surface(rest.to_surface.size());
-  parallel_for(static_cast<uint32_t>(n),
-               RigidBoundaryPhase{rest.x.data(), rest.body.data(), poses.data(), x.data(), v.data(),
-                                  rest.to_surface.empty() ? nullptr : rest.to_surface.data(), to_surface.data()});
+  std::vector<Vec3> x(n), v(n);
+  parallel_for(static_cast<uint32_t>(n), RigidBoundaryPhase{rest.x.data(), rest.body.data(), poses.data(), x.data(), v.data()});
   CountingSortGridCpu grid;
   const long outside = grid.sort(config.grid, x);
   if (outside >= 0)
@@ -57,7 +54,7 @@ BoundarySet posed_boundary(const EngineConfig& config, const BoundarySet& rest, 
   gather(perm, v, b.v);
   gather(perm, rest.volume, b.volume);
   gather(perm, rest.body, b.body);
-  if (!to_surface.empty()) gather(perm, to_surface, b.to_surface);
+  b.surfaces = rest.surfaces;
   b.cell_start = grid.cell_start();
   b.body_count = rest.body_count;
   b.moving = true;

@@ -13,7 +13,7 @@ struct BoundaryInput {
   std::vector<Vec3> x;
   std::vector<Vec3> v;          // empty: at rest
   std::vector<uint32_t> body;   // empty: all the container's (body 0)
-  std::vector<Vec3> to_surface;  // empty: none (InitialState::boundary_to_surface)
+  std::shared_ptr<const BodySurfaces> surfaces;  // null: no body clamp (BoundarySet::surfaces)
 };
 
 // Throws std::runtime_error when a particle lies outside the grid (a broken scene: the sampler

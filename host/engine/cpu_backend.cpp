@@ -2,6 +2,7 @@
 
 #include "cuda/phases/dfsph_phases.cuh"
 #include "cuda/phases/grid_phases.cuh"
+#include "cuda/phases/body_clamp_phase.cuh"
 #include "cuda/phases/neighbour_row_phases.cuh"
 #include "cuda/phases/particle_update_phases.cuh"
 #include "engine/boundary_set.h"
@@ -19,7 +20,8 @@ constexpr uint32_t kNone = 0xffffffffu;
 }  // namespace
 
 CpuBackend::CpuBackend(const EngineConfig& config, const FluidState& fluid, const BoundarySet& boundary)
-    : config_(config), x_(fluid.x), xp_(fluid.x), v_(fluid.v), boundary_(boundary), rest_(boundary) {
+    : config_(config), x_(fluid.x), xp_(fluid.x), v_(fluid.v), boundary_(boundary), rest_(boundary),
+      poses_(boundary.body_count) {
   const std::size_t n = x_.size();
   if (v_.size() != n) v_.assign(n, Vec3{0, 0, 0});
   id_.resize(n);
@@ -156,16 +158,16 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
 }
 
 void CpuBackend::clamp_to_bodies(float dt) {
-  if (config_.body_clamp_margin <= 0.0f || boundary_.to_surface.empty()) return;
+  if (config_.body_clamp_margin <= 0.0f || !boundary_.surfaces || boundary_.surfaces->empty()) return;
   const uint32_t n = fluid_count();
   const bool keep = config_.collect_body_forces;
   if (keep) {
     push_.resize(n);
     push_body_.resize(n);
   }
-  parallel_for(n, BodyClampPhase{neighbourhood(), xp_.data(), x_.data(), boundary_.to_surface.data(),
-                                 boundary_.body.data(), config_.body_clamp_margin, config_.particle_radius, dt,
-                                 keep ? push_.data() : nullptr, keep ? push_body_.data() : nullptr});
+  parallel_for(n, BodyClampPhase{xp_.data(), x_.data(), boundary_.surfaces->view(), poses_.data(),
+                                 config_.body_clamp_margin, dt, keep ? push_.data() : nullptr,
+                                 keep ? push_body_.data() : nullptr});
 }
 
 void CpuBackend::update_velocities(float dt) {
@@ -239,7 +241,10 @@ DensityIterationResult CpuBackend::dfsph_iteration(DfsphSolver which, float dt, 
   return r;
 }
 
-void CpuBackend::set_body_poses(const std::vector<BodyPose>& poses) { boundary_ = posed_boundary(config_, rest_, poses); }
+void CpuBackend::set_body_poses(const std::vector<BodyPose>& poses) {
+  boundary_ = posed_boundary(config_, rest_, poses);
+  poses_ = poses;
+}
 
 // Each body's impulse as a sum over fluid particles in grid order (the same bits every run).
 void CpuBackend::accumulate_body_impulses(float dt) {

@@ -44,6 +44,7 @@ class CpuBackend final : public Backend {
   void set_boundary(const BoundarySet& boundary) override {
     boundary_ = boundary;
     rest_ = boundary;
+    poses_.assign(boundary.body_count, BodyPose{});
   }
   void set_body_poses(const std::vector<BodyPose>& poses) override;
   FinishResult finish_step() override;
@@ -123,6 +124,7 @@ class CpuBackend final : public Backend {
   std::vector<uint32_t> scratch_id_;
   BoundarySet boundary_;
   BoundarySet rest_;  // the set as given: set_body_poses moves it
+  std::vector<BodyPose> poses_;  // by body id, as set_body_poses last gave them (the body clamp's)
   // Neighbour sets of the step (compressed rows).
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
 

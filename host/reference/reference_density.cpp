@@ -3,6 +3,7 @@
 // measured for boundary_force().
 #include "reference/reference_methods.h"
 #include "reference/reference_solver.h"
+#include "scene/mesh_properties.h"
 
 #include <glm/glm.hpp>
 
@@ -151,60 +152,51 @@ void ReferenceSolver::apply_position_correction(const std::vector<double>& lambd
   }
 }
 
-// 4.7, the body clamp (docs/physics.md): the body particle nearest to x*_i among its boundary
-// neighbours (the first of equal distances in the set's order) and, of its body's particles
-// within r more than that distance, not in front of its plane and with normals less than about
-// 95 degrees from its (n_b . n_b0 >= -0.1), the one whose face plane
-// (through x_b + f_b, normal to f_b, f_b its to_surface) leaves x*_i furthest out, stand for
-// the body's surface there; where x*_i lies less than 0.05 r out of that plane, it moves out
-// along f_b to 0.05 r beyond it, x_i with it, so that its velocity (x*_i - x_i) / dt loses only
-// its approach to the face relative to that body particle, dv = -min(0, (v_i - u_b) . n) n;
-// the body takes the reaction -m dv at x*_i.
+// 4.7, the body clamp (docs/physics.md), by brute force in double over each body's mesh where
+// the body is now: the nearest point q of the surface to x*_i (every triangle) and the side by
+// the generalised winding number (mesh_properties.h), not the engine's grid and pseudo-normals.
+// Where x*_i lies within 2r of the surface and inside the mesh or less than 0.05 r outside it, it
+// moves out along n (from q to x*_i outside, from x*_i to q inside) to 0.05 r beyond q, x_i with
+// it, so that its velocity (x*_i - x_i) / dt loses only its approach to the surface relative to
+// the body at q, dv = -min(0, (v_i - u(q)) . n) n; the body takes the reaction -m dv at x*_i.
+// Bodies in scene order, each seeing the moves of those before, and each measuring again after
+// its push, three times at most (near a concave edge a push out of one face can end inside or
+// near the other).
 void ReferenceSolver::clamp_to_bodies() {
-  if (!scene_.clamp_to_container || scene_.bodies.empty() || to_surface_.empty()) return;
-  const double r = scene_.particle_radius, margin = 0.05 * r;
+  if (!scene_.clamp_to_container || body_meshes_.empty()) return;
+  const double r = scene_.particle_radius, margin = 0.05 * r, band = 2.0 * r;
   const double m = scene_.rest_density * volume_;
-  const auto out_of_face = [&](std::size_t i, int b) {
-    const glm::dvec3 n = glm::normalize(to_surface_[b]);
-    return glm::dot(xp_[i] - xb_[b], n) - glm::length(to_surface_[b]);
-  };
-  for (std::size_t i = 0; i < xp_.size(); ++i) {
-    int nearest = -1;
-    double best = 0.0;
-    for (int b : nb_[i]) {
-      if (body_of_[b] == 0) continue;
-      const double d2 = glm::dot(xp_[i] - xb_[b], xp_[i] - xb_[b]);
-      if (nearest < 0 || d2 < best) {
-        nearest = b;
-        best = d2;
-      }
+  for (std::size_t k = 0; k < body_meshes_.size(); ++k) {
+    TriangleMesh posed = body_meshes_[k];
+    posed.vertices = rigid_.posed_vertices(k);
+    const MeshBounds box = mesh_bounds(posed);
+    const ReferenceBodyState& body = rigid_.states()[k];
+    const std::size_t id = k + 1;
+    for (std::size_t i = 0; i < xp_.size(); ++i)
+    for (int pass = 0; pass < 3; ++pass) {
+      const glm::dvec3 p = xp_[i];
+      if (glm::any(glm::lessThan(p, box.min - glm::dvec3(band))) || glm::any(glm::greaterThan(p, box.max + glm::dvec3(band))))
+        break;
+      const glm::dvec3 q = nearest_point_on_mesh(posed, p);
+      const double d = glm::length(p - q);
+      if (d > band) break;
+      const bool inside = inside_mesh(posed, p);
+      const double s = inside ? -d : d;
+      if (s >= margin) break;
+      if (!(d > 1e-12)) break;  // on the surface to rounding: no direction (the engine uses its normal)
+      const glm::dvec3 n = (inside ? q - p : p - q) / d;
+      const glm::dvec3 dx = (margin - s) * n;
+      const glm::dvec3 u = body.velocity + glm::cross(body.angular_velocity, q - body.centre);
+      const double approach = glm::dot((xp_[i] - x_[i]) / dt_ - u, n);
+      const glm::dvec3 dv = approach < 0.0 ? -approach * n : glm::dvec3(0.0);
+      xp_[i] += dx;
+      x_[i] += dx - dt_ * dv;
+      const glm::dvec3 j = -m * dv;
+      impulse_ += j;
+      angular_impulse_ += glm::cross(xp_[i], j);
+      body_impulse_[id] += j;
+      body_angular_impulse_[id] += glm::cross(xp_[i], j);
     }
-    if (nearest < 0 || !(glm::length(to_surface_[nearest]) > 0.0)) continue;
-    const double within = std::sqrt(best) + r;
-    int face = nearest;
-    double s = out_of_face(i, nearest);
-    for (int b : nb_[i]) {
-      if (b == nearest || body_of_[b] != body_of_[nearest] || !(glm::length(to_surface_[b]) > 0.0)) continue;
-      if (glm::length(xp_[i] - xb_[b]) > within || glm::dot(xb_[b] - xb_[nearest], to_surface_[nearest]) > 0.0) continue;
-      if (glm::dot(glm::normalize(to_surface_[b]), glm::normalize(to_surface_[nearest])) < -0.1) continue;
-      const double sb = out_of_face(i, b);
-      if (sb > s) {
-        s = sb;
-        face = b;
-      }
-    }
-    if (s >= margin) continue;
-    const glm::dvec3 n = glm::normalize(to_surface_[face]);
-    const glm::dvec3 dx = (margin - s) * n;
-    const double approach = glm::dot((xp_[i] - x_[i]) / dt_ - ub_[face], n);
-    const glm::dvec3 dv = approach < 0.0 ? -approach * n : glm::dvec3(0.0);
-    xp_[i] += dx;
-    x_[i] += dx - dt_ * dv;
-    const glm::dvec3 j = -m * dv;
-    impulse_ += j;
-    angular_impulse_ += glm::cross(xp_[i], j);
-    body_impulse_[body_of_[nearest]] += j;
-    body_angular_impulse_[body_of_[nearest]] += glm::cross(xp_[i], j);
   }
 }
 

@@ -282,13 +282,14 @@ void ReferenceRigidBodies::place_particles(std::vector<glm::dvec3>& xb, std::vec
   }
 }
 
-void ReferenceRigidBodies::turn_with_bodies(const std::vector<glm::dvec3>& n0, std::vector<glm::dvec3>& n) const {
-  for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    const Body& b = bodies_[k];
-    if (!b.dynamic) continue;
-    const glm::dmat3 r = rotation_matrix(states_[k].orientation);
-    for (std::size_t i = 0; i < b.offsets.size(); ++i) n.at(b.first + i) = r * n0.at(b.first + i);
-  }
+std::vector<glm::dvec3> ReferenceRigidBodies::posed_vertices(std::size_t k) const {
+  const Body& b = bodies_.at(k);
+  const ReferenceBodyState& s = states_.at(k);
+  const glm::dmat3 r = rotation_matrix(s.orientation);
+  std::vector<glm::dvec3> out;
+  out.reserve(b.vertex_offsets.size());
+  for (const glm::dvec3& offset : b.vertex_offsets) out.push_back(r * offset + s.centre);
+  return out;
 }
 
 }  // namespace dfpbf::reference

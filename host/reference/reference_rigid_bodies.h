@@ -58,8 +58,8 @@ class ReferenceRigidBodies {
   // Step 5: x_b = R (x0_b - c0) + c and v_b = v + omega x (x_b - c) for every dynamic body's
   // particles (indices into the solver's boundary arrays); static bodies' entries are untouched.
   void place_particles(std::vector<glm::dvec3>& xb, std::vector<glm::dvec3>& ub) const;
-  // n_b = R n0_b for every dynamic body's particles (vectors fixed in the body, at t = 0 in n0).
-  void turn_with_bodies(const std::vector<glm::dvec3>& n0, std::vector<glm::dvec3>& n) const;
+  // Body k's placed mesh's vertices where the body is now, x = R (x0 - c0) + c.
+  std::vector<glm::dvec3> posed_vertices(std::size_t k) const;
 
   // Body k's contacts at `pose`, in the documented order: the container's vertex by vertex of
   // the placed mesh (axes x, y, z, min side then max), then the static bodies' particle by

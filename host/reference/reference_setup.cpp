@@ -59,8 +59,8 @@ void ReferenceSolver::init_boundary_bodies(const InitialState& initial) {
   }
   std::vector<glm::dvec3> moved = xb_;
   rigid_.place_particles(moved, ub_);
-  to_surface0_ = initial.boundary_to_surface.size() == xb_.size() ? initial.boundary_to_surface : std::vector<glm::dvec3>{};
-  to_surface_ = to_surface0_;
+  body_meshes_.clear();
+  for (const BodySample& b : initial.bodies) body_meshes_.push_back(b.mesh);
 }
 
 // Every per-particle quantity starts at zero, the neighbour sets empty; the predicted positions

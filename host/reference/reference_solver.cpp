@@ -105,7 +105,6 @@ void ReferenceSolver::move_bodies(double dt) {
   const std::vector<glm::dvec3> torque(body_torque_.begin() + 1, body_torque_.end());
   rigid_.advance(dt, force, torque);
   rigid_.place_particles(xb_, ub_);
-  if (!to_surface0_.empty()) rigid_.turn_with_bodies(to_surface0_, to_surface_);
 }
 
 // Steps 1-9 once, with dt_.

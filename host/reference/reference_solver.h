@@ -165,9 +165,8 @@ class ReferenceSolver {
   glm::dvec3 impulse_{0.0}, angular_impulse_{0.0};  // on the boundary, this step so far
   glm::dvec3 force_{0.0}, torque_{0.0};             // of the last step
   std::vector<std::uint32_t> body_of_;              // body id of each boundary particle
-  // From each body particle to its mesh face (InitialState::boundary_to_surface; zero for the
-  // container's) at t = 0 and now; empty where the state has none.
-  std::vector<glm::dvec3> to_surface0_, to_surface_;
+  // Each scene body's placed mesh at t = 0 (the body clamp's; rigid_ poses its vertices).
+  std::vector<TriangleMesh> body_meshes_;
   std::vector<glm::dvec3> body_impulse_, body_angular_impulse_;  // by body, this step so far
   std::vector<glm::dvec3> body_force_, body_torque_;             // by body, of the last step
   ReferenceRigidBodies rigid_;

@@ -83,7 +83,6 @@ void sample_bodies(const Scene& scene, InitialState& state) {
   const double spacing = scene.boundary_spacing * scene.particle_radius;
   const std::size_t first_body_sample = state.boundary_positions.size();
   state.boundary_bodies.resize(state.boundary_positions.size(), 0u);
-  state.boundary_to_surface.resize(state.boundary_positions.size(), glm::dvec3(0.0));
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
     const RigidBodySettings& rb = scene.bodies[k];
     const std::string key = "bodies[" + std::to_string(k) + "]";
@@ -94,14 +93,13 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     b.angular_velocity = rb.angular_velocity;
     b.friction = rb.friction;
     std::vector<glm::dvec3> samples;
-    std::vector<std::size_t> triangle_of;
     try {
       b.mesh = placed(load_obj_mesh(rb.mesh_path), MeshPlacement{rb.position, rb.rotation, rb.scale});
       check_closed_and_oriented(b.mesh, rb.mesh_path);
       const double d_inset = body_layer_inset(scene.particle_radius);
       const TriangleMesh inset = inset_mesh(b.mesh, d_inset);
       check_thick_enough(b.mesh, inset, scene.particle_radius, d_inset, rb.mesh_path);
-      samples = poisson_disk_surface_samples(inset, spacing, static_cast<uint32_t>(rb.seed), 30.0, &triangle_of);
+      samples = poisson_disk_surface_samples(inset, spacing, static_cast<uint32_t>(rb.seed), 30.0);
     } catch (const MeshError& e) {
       throw SceneError(scene.source_path + ": key '" + key + ".mesh': " + e.what());
     }
@@ -114,16 +112,6 @@ void sample_bodies(const Scene& scene, InitialState& state) {
     b.count = samples.size();
     state.boundary_positions.insert(state.boundary_positions.end(), samples.begin(), samples.end());
     state.boundary_bodies.resize(state.boundary_positions.size(), static_cast<uint32_t>(k + 1));
-    // To the placed mesh's triangle that the sample's inset triangle came from, along its
-    // normal: about the inset, but exactly where the face is (the per-vertex inset tilts a
-    // triangle where its vertices join more than three planes: up to r off on the lighthouse's
-    // ledges). The body clamp keeps the fluid out of the bodies with it (docs/physics.md step 4.7).
-    for (std::size_t j = 0; j < triangle_of.size(); ++j) {
-      const auto& tri = b.mesh.triangles[triangle_of[j]];
-      const glm::dvec3 v0 = b.mesh.vertices[tri[0]];
-      const glm::dvec3 n = glm::normalize(glm::cross(b.mesh.vertices[tri[1]] - v0, b.mesh.vertices[tri[2]] - v0));
-      state.boundary_to_surface.push_back(glm::dot(v0 - samples[j], n) * n);
-    }
     state.bodies.push_back(std::move(b));
   }
   displace_fluid(scene, first_body_sample, state);

@@ -138,12 +138,18 @@ glm::dvec3 nearest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
 }
 }  // namespace
 
-double distance_to_mesh(const TriangleMesh& m, const glm::dvec3& p) {
+glm::dvec3 nearest_point_on_mesh(const TriangleMesh& m, const glm::dvec3& p) {
   double best = 1e300;
-  for (const auto& t : m.triangles)
-    best = std::min(best, glm::length(p - nearest_on_triangle(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]])));
-  return best;
+  glm::dvec3 q(0.0);
+  for (const auto& t : m.triangles) {
+    const glm::dvec3 c = nearest_on_triangle(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+    const double d = glm::length(p - c);
+    if (d < best) best = d, q = c;
+  }
+  return q;
 }
+
+double distance_to_mesh(const TriangleMesh& m, const glm::dvec3& p) { return glm::length(p - nearest_point_on_mesh(m, p)); }
 
 MeshBounds mesh_bounds(const TriangleMesh& mesh) {
   MeshBounds b{glm::dvec3(1e300), glm::dvec3(-1e300)};

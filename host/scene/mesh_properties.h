@@ -38,7 +38,9 @@ TriangleMesh inset_mesh(const TriangleMesh& mesh, double distance);
 double winding_number(const TriangleMesh& mesh, const glm::dvec3& p);
 bool inside_mesh(const TriangleMesh& mesh, const glm::dvec3& p);
 
-// The distance from p to the nearest point of the surface (brute force over the triangles).
+// The nearest point of the surface to p (brute force over the triangles; the first of equal
+// distances), and the distance to it.
+glm::dvec3 nearest_point_on_mesh(const TriangleMesh& mesh, const glm::dvec3& p);
 double distance_to_mesh(const TriangleMesh& mesh, const glm::dvec3& p);
 
 // The axis-aligned bounds of the vertices.

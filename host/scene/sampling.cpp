@@ -180,7 +180,6 @@ InitialState sample_scene(const Scene& scene) {
   }
   state.boundary_positions = sample_box_surface(scene.container, scene.boundary_spacing * scene.particle_radius);
   state.boundary_bodies.assign(state.boundary_positions.size(), 0u);
-  state.boundary_to_surface.assign(state.boundary_positions.size(), glm::dvec3(0.0));
   sample_bodies(scene, state);
   if (state.fluid_positions.empty())
     throw SceneError(scene.source_path + ": key 'bodies': the bodies take every fluid particle of the blocks");

@@ -49,11 +49,6 @@ struct InitialState {
   // scene.bodies[k]).
   std::vector<glm::dvec3> boundary_positions;
   std::vector<uint32_t> boundary_bodies;  // one a boundary particle
-  // Empty, or one a boundary particle: from a static body's particle to its mesh triangle's plane
-  // along the triangle's outward normal (about the layer's inset long), zero for the container's
-  // and the dynamic bodies'. The fluid is kept outside the static bodies with it (docs/physics.md,
-  // step 4.7).
-  std::vector<glm::dvec3> boundary_to_surface;
   std::vector<BlockSample> blocks;  // one entry a scene block, in file order
   std::vector<BodySample> bodies;   // one a scene body, in file order
 };
