@@ -88,7 +88,7 @@ add_library(dfpbf_engine STATIC
   host/engine/cuda_tuning.cpp
   host/engine/backend_factory.cpp
   host/engine/boundary_set.cpp
-  host/engine/body_surfaces.cpp
+  host/engine/body_surface_builder.cpp
   host/engine/rigid_bodies.cpp
   host/engine/rigid_contacts.cpp
   host/engine/method_registry.cpp

@@ -8,7 +8,7 @@
 
 #include "cuda/physics/body_clamp.cuh"
 #include "engine/backend_factory.h"
-#include "engine/body_surfaces.h"
+#include "engine/body_surface_builder.h"
 #include "engine/boundary_set.h"
 #include "engine/cpu_backend.h"
 #include "engine/rigid_bodies.h"

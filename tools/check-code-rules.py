@@ -12,8 +12,8 @@ The rules:
   (b) a file in host/reference/ includes anything from cuda/ or the engine (the reference shares
       no code with the engine);
   (c) a file in cuda/ includes the engine ("engine/..."), but for the interfaces the CUDA
-      files implement, which hold no engine code (ENGINE_INTERFACES: the Backend, the CUDA
-      backend's factory, the device query); the engine hands them tuning and boundary data as
+      files implement, which hold no engine code (ENGINE_INTERFACES: the Backend, the bodies'
+      surfaces it holds, the CUDA backend's factory, the device query); the engine hands them tuning and boundary data as
       plain structs through these;
   (d) a source file (.cpp .h .cu .cuh .hpp under cuda/ host/ render/ tests/) has more than 600
       lines;
@@ -279,7 +279,7 @@ def resolve(root, rel_file, include):
     return os.path.normpath(os.path.join(os.path.dirname(rel_file), include)).replace(os.sep, "/")
 
 
-ENGINE_INTERFACES = ("engine/backend.h", "engine/cuda_backend.h", "engine/device_query.h")
+ENGINE_INTERFACES = ("engine/backend.h", "engine/body_surfaces.h", "engine/cuda_backend.h", "engine/device_query.h")
 
 
 def include_offences(root, rel, directives):

@@ -1,5 +1,6 @@
 #include "engine/backend_factory.h"
 
+#include "engine/body_surface_builder.h"
 #include "engine/boundary_set.h"
 #include "engine/cpu_backend.h"
 #include "engine/cuda_backend.h"

@@ -1,6 +1,4 @@
-#include "engine/body_surfaces.h"
-
-#include "scene/mesh.h"
+#include "engine/body_surface_builder.h"
 
 #include <glm/geometric.hpp>
 
