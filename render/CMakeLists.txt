@@ -67,6 +67,7 @@ add_library(dfpbf_render STATIC
   gl_program.cpp
   point_renderer.cpp
   water_renderer.cpp
+  gpu_pass_timer.cpp
   mesh_normals.cpp
   mesh_renderer.cpp
   png_writer.cpp

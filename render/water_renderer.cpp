@@ -1,6 +1,7 @@
 #include "render/water_renderer.h"
 #include "render/camera_matrices.h"
 #include "render/embedded_shaders.h"
+#include "render/gpu_pass_timer.h"
 #include "render/gl_program.h"
 #include "render/render_error.h"
 
@@ -10,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <string>
 
@@ -110,10 +113,16 @@ WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
   glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
   glBindVertexArray(0);
+  const char* timed = std::getenv("DFPBF_WATER_PASS_TIMES");
+  if (timed && *timed)
+    timer_ = std::make_unique<GpuPassTimer>(
+        std::vector<std::string>{"background", "thickness", "depth", "smoothing", "shading", "diffuse"});
   check_gl("WaterRenderer set-up");
 }
 
 WaterRenderer::~WaterRenderer() {
+  if (timer_) std::fprintf(stderr, "water style, GPU time by pass: %s\n", timer_->summary().c_str());
+  timer_.reset();
   const Gl& g = *gl_;
   const GLuint textures[] = {g.scene_colour, g.scene_depth, g.raw_depth, g.tmp_depth, g.smooth_depth, g.thickness_tex};
   const GLuint framebuffers[] = {g.scene_fbo, g.thickness_fbo, g.depth_fbo, g.tmp_fbo, g.smooth_fbo};
@@ -167,6 +176,7 @@ void box_faces(const RenderBox& b, float out[36][6]) {
 }  // namespace
 
 void WaterRenderer::draw_background(const Camera& camera, const RenderBox* container) {
+  if (timer_) timer_->begin_frame();
   Gl& g = *gl_;
   const glm::mat4 view = view_matrix(camera);
   const glm::mat4 proj = projection_matrix(camera, width_, height_);
@@ -226,10 +236,14 @@ void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, std::si
   gl_->view = view_matrix(camera);
   gl_->proj = projection_matrix(camera, width_, height_);
   glViewport(0, 0, width_, height_);
+  if (timer_) timer_->end_pass(0);  // the background, and what the caller drew into it
   draw_spheres(point_vao, count, particle_radius);
   smooth_depth(particle_radius);
+  if (timer_) timer_->end_pass(3);
   shade(target_fbo, view_kind);
+  if (timer_) timer_->end_pass(4);
   if (view_kind == WaterView::shaded) draw_diffuse(target_fbo, particle_radius);
+  if (timer_) timer_->end_pass(5);
   glBindVertexArray(0);
   glUseProgram(0);
   check_gl("WaterRenderer::draw_water");
@@ -270,6 +284,7 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
+  if (timer_) timer_->end_pass(1);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g.depth_fbo);
   const float none[4] = {kNoWater, 0, 0, 0};  // no water, speed 0
@@ -277,6 +292,7 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   sprite_uniforms(g.depth);
   glUniform1i(g.depth.uniform("u_sprite_at_front"), 1);
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
+  if (timer_) timer_->end_pass(2);
 }
 
 // Pass 4: across into tmp, down into smooth; again from smooth, look().filter_passes times.

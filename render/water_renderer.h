@@ -20,6 +20,9 @@
 
 namespace dfpbf::render {
 
+class GpuPassTimer;
+
+
 // What the shading pass writes: the frame, or one of its terms (for the tests and for looking
 // at a frame that is wrong).
 enum class WaterView : int { shaded = 0, fresnel = 1, normal = 2, thickness = 3, depth = 4 };
@@ -71,6 +74,9 @@ class WaterRenderer {
   void draw_diffuse(unsigned target_fbo, float particle_radius);
   struct Gl;
   std::unique_ptr<Gl> gl_;
+  // Where DFPBF_WATER_PASS_TIMES is set (not empty): each pass's GPU time, printed to stderr as
+  // medians when the renderer goes (gpu_pass_timer.h).
+  std::unique_ptr<GpuPassTimer> timer_;
   int width_, height_;
   WaterLook look_;
 };

@@ -87,7 +87,9 @@ TEST(BodyClamp, SignedDistanceToEachShippedMeshMatchesBruteForce) {
         EXPECT_FALSE(sp.found) << c.name << " at " << dd << " m from the surface";
         continue;
       }
-      if (dd < 0.999 * band) ASSERT_TRUE(sp.found) << c.name << " at " << dd << " m from the surface";
+      if (dd < 0.999 * band) {
+        ASSERT_TRUE(sp.found) << c.name << " at " << dd << " m from the surface";
+      }
       if (!sp.found) continue;
       ++near;
       // To float rounding (about 1e-7 m at these coordinates, more on the lighthouse's slivers).

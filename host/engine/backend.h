@@ -160,8 +160,8 @@ class Backend {
   // is set (its weights count the iterations since start_density_solve()).
   virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;
   // Step 4.7, after the density solve: x* moved out of the rigid bodies, x with it so that the
-  // velocity of step 5 keeps all but its approach to the face (body_clamp.cuh); does nothing
-  // where config.body_clamp_margin is 0 or the boundary set has no to_surface.
+  // velocity of step 5 keeps all but its approach to the surface (body_clamp.cuh); does nothing
+  // where config.body_clamp_margin is 0 or the boundary set has no surfaces.
   virtual void clamp_to_bodies(float dt) = 0;
   // Step 5.
   virtual void update_velocities(float dt) = 0;
