@@ -1,13 +1,13 @@
 // Bodies nobody tuned for (issue 17): a random pool with one random body, a box or a lifebuoy,
 // static or dynamic, of any density, scale, rotation and place (in the water, half in it, above
-// it), dropped or thrown at up to 2 m/s. Over 120 steps no fluid centre is ever more than
-// 0.05 r inside the body (every fifth step), the body stays inside the container, and nothing runs
-// away (no fluid particle faster than a fall from the box's height with a generous margin allows).
-// The body clamp keeps a centre 0.05 r out of the plane of a face near it (docs/physics.md step
-// 4.7); on a lifebuoy scaled so that its tube is 2 r across, the mesh curves away from that
-// plane within a sample's spacing, and a centre can end a step a hair inside (6e-5 m, 0.0015 r,
-// once in the eight scenes of seeds 1-8): what the test allows. One through the layer would be
-// r deep.
+// it), dropped or thrown at up to 2 m/s. Over 120 steps no fluid centre is ever inside the body
+// (every fifth step), the body stays inside the container, and nothing runs away (no fluid
+// particle faster than a fall from the box's height with a generous margin allows). The body
+// clamp measures each centre against the mesh itself (docs/physics.md step 4.7). (The clamp
+// before it stood a sample's face plane for the surface, and on a lifebuoy scaled so that its
+// tube is 2 r across a centre ended a step a hair inside, 6e-5 m, once in the eight scenes of
+// seeds 1-8: this test allowed 0.05 r then.) Eight scenes by default; DFPBF_RANDOM_BODIES=N runs
+// N.
 #include "body_test_support.h"
 #include "engine_test_support.h"
 #include "random_scene.h"
@@ -18,8 +18,10 @@
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace dfpbf {
@@ -71,9 +73,10 @@ RandomBodyScene random_body_scene(unsigned seed) {
 }
 
 TEST(RandomBodies, NoFluidInsideAndTheBodyStaysInTheBox) {
-  const int scenes = 8, steps = 120;
+  const char* asked = std::getenv("DFPBF_RANDOM_BODIES");
+  const int scenes = asked && *asked ? std::max(1, std::atoi(asked)) : 8, steps = 120;
   int ran = 0;
-  for (unsigned seed = 1; ran < scenes && seed < 40; ++seed) {
+  for (unsigned seed = 1; ran < scenes && seed < static_cast<unsigned>(5 * scenes + 40); ++seed) {
     const RandomBodyScene rs = random_body_scene(seed);
     Scene s;
     try {
@@ -109,8 +112,7 @@ TEST(RandomBodies, NoFluidInsideAndTheBodyStaysInTheBox) {
         if (p.x < b.min.x || p.y < b.min.y || p.z < b.min.z || p.x > b.max.x || p.y > b.max.y || p.z > b.max.z) continue;
         if (inside_mesh(m, p)) {
           const double depth = distance_to_mesh(m, p);
-          if (depth > 0.05 * s.particle_radius && deepest <= 0.05 * s.particle_radius)
-            ADD_FAILURE() << "step " << n << ": fluid particle " << id[i] << " " << depth << " m inside";
+          if (inside < 3) ADD_FAILURE() << "step " << n << ": fluid particle " << id[i] << " " << depth << " m inside";
           deepest = std::max(deepest, depth);
           ++inside;
         }
@@ -119,7 +121,7 @@ TEST(RandomBodies, NoFluidInsideAndTheBodyStaysInTheBox) {
     std::printf("%s: %zu fluid particles; %ld samples inside the body (deepest %.2g r), fastest %.2f m/s, body out "
                 "of the box by %.4f m\n",
                 rs.what.c_str(), x.size(), inside, deepest / s.particle_radius, top_speed, worst_out);
-    EXPECT_LE(deepest, 0.05 * s.particle_radius);
+    EXPECT_EQ(inside, 0);
     EXPECT_LT(worst_out, 0.25 * s.particle_radius) << "the body left the container";
     EXPECT_LT(top_speed, fastest) << "the fluid ran away";
   }
