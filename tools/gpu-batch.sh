@@ -11,15 +11,15 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 2 ] || { echo "usage: tools/gpu-batch.sh TAG STAGE[,STAGE...]:SECONDS ..." >&2; exit 2; }
 tag=$1; shift
-export OUT=${OUT:-/tmp/dfpbf-gpu-out}
-mkdir -p "$OUT"
-export SUMMARY_FILE=$OUT/summary.txt
-: >"$SUMMARY_FILE"
 for group in "$@"; do
   if ! [[ "${group##*:}" =~ ^[0-9]+$ ]] || [ "${group%:*}" = "$group" ]; then
     echo "gpu-batch: '$group' is not STAGE[,STAGE...]:SECONDS" >&2; exit 2
   fi
 done
+export OUT=${OUT:-/tmp/dfpbf-gpu-out}
+mkdir -p "$OUT"
+export SUMMARY_FILE=$OUT/summary.txt
+: >"$SUMMARY_FILE"
 budget=${BUDGET:-540}
 start=$SECONDS
 n=0
