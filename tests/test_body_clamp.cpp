@@ -107,7 +107,8 @@ TEST(BodyClamp, SignedDistanceToEachShippedMeshMatchesBruteForce) {
       EXPECT_FALSE(inside_mesh(m, q + 0.01 * c.r * n)) << c.name << ": a point " << dd << " m from the surface"
           << " p " << pd.x << " " << pd.y << " " << pd.z << " q " << q.x << " " << q.y << " " << q.z << " n " << n.x << " " << n.y << " " << n.z << " in " << in << " w(q+) " << winding_number(m, q + 0.01 * c.r * n);
     }
-    std::printf("%s: %d points checked, %d within the band, %d of them inside\n", c.name.c_str(), checked, near, inside);
+    std::printf("%s: %zu triangles, %zu in the grid's lists; %d points checked, %d within the band, %d of them inside\n",
+                c.name.c_str(), c.surfaces.triangles.size(), c.surfaces.cell_triangles.size(), checked, near, inside);
     EXPECT_GE(checked, 4000) << c.name;
     EXPECT_GT(inside, 300) << c.name;
   }

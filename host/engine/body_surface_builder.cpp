@@ -80,9 +80,12 @@ BodySurfaces build_body_surfaces(const std::vector<BodyMesh>& meshes, float band
     g.first_cell = static_cast<uint32_t>(cells.size());
     g.body = bm.body;
     cells.resize(cells.size() + std::size_t(g.dims[0]) * g.dims[1] * g.dims[2]);
-    // Each triangle into every cell its bounds grown by the band (and a little) touch: a point
-    // within the band of the triangle lies in one of them.
+    // Each triangle into every cell that a point within the band (and a little) of it can lie
+    // in: of the cells its bounds grown so touch, those whose centre lies within that distance
+    // and half a cell's diagonal of it (a long slanted triangle's bounds hold many cells far
+    // from it, which would lengthen the lists the clamp scans).
     const double grow = 1.01 * band;
+    const float reach = static_cast<float>(grow + 0.5 * std::sqrt(3.0) * cell) * 1.001f;
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
       glm::dvec3 tlo(1e300), thi(-1e300);
       for (uint32_t v : m.triangles[t]) tlo = glm::min(tlo, m.vertices[v]), thi = glm::max(thi, m.vertices[v]);
@@ -91,11 +94,15 @@ BodySurfaces build_body_surfaces(const std::vector<BodyMesh>& meshes, float band
         c0[a] = static_cast<uint32_t>(std::max(0.0, std::floor((tlo[a] - grow - lo[a]) / cell)));
         c1[a] = std::min(g.dims[a] - 1, static_cast<uint32_t>(std::max(0.0, std::floor((thi[a] + grow - lo[a]) / cell))));
       }
+      const SurfaceTriangle& tri = s.triangles[first_triangle + t];
       for (uint32_t z = c0[2]; z <= c1[2]; ++z)
         for (uint32_t y = c0[1]; y <= c1[1]; ++y)
-          for (uint32_t x = c0[0]; x <= c1[0]; ++x)
+          for (uint32_t x = c0[0]; x <= c1[0]; ++x) {
+            const Vec3 centre = to_vec3(lo + cell * (glm::dvec3(x, y, z) + 0.5));
+            if (length_squared(centre - closest_on_triangle(centre, tri).q) > reach * reach) continue;
             cells[g.first_cell + (std::size_t(z) * g.dims[1] + y) * g.dims[0] + x].push_back(
                 first_triangle + static_cast<uint32_t>(t));
+          }
     }
     s.grids.push_back(g);
   }
