@@ -114,7 +114,7 @@ WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
   glEnableVertexAttribArray(0);
   glBindVertexArray(0);
   const char* timed = std::getenv("DFPBF_WATER_PASS_TIMES");
-  if (timed && *timed)
+  if (timed && *timed && std::string(timed) != "0")
     timer_ = std::make_unique<GpuPassTimer>(
         std::vector<std::string>{"background", "thickness", "depth", "smoothing", "shading", "diffuse"});
   check_gl("WaterRenderer set-up");

@@ -74,7 +74,7 @@ class WaterRenderer {
   void draw_diffuse(unsigned target_fbo, float particle_radius);
   struct Gl;
   std::unique_ptr<Gl> gl_;
-  // Where DFPBF_WATER_PASS_TIMES is set (not empty): each pass's GPU time, printed to stderr as
+  // Where DFPBF_WATER_PASS_TIMES is set (not empty, not 0): each pass's GPU time, printed to stderr as
   // medians when the renderer goes (gpu_pass_timer.h).
   std::unique_ptr<GpuPassTimer> timer_;
   int width_, height_;

@@ -74,7 +74,11 @@ RandomBodyScene random_body_scene(unsigned seed) {
 
 TEST(RandomBodies, NoFluidInsideAndTheBodyStaysInTheBox) {
   const char* asked = std::getenv("DFPBF_RANDOM_BODIES");
-  const int scenes = asked && *asked ? std::max(1, std::atoi(asked)) : 8, steps = 120;
+  char* end = nullptr;
+  const long wanted = asked && *asked ? std::strtol(asked, &end, 10) : 8;
+  ASSERT_TRUE(!asked || !*asked || (*end == '\0' && wanted >= 1 && wanted <= 1000))
+      << "DFPBF_RANDOM_BODIES=" << asked << ": expected a whole number of scenes, 1 to 1000";
+  const int scenes = static_cast<int>(wanted), steps = 120;
   int ran = 0;
   for (unsigned seed = 1; ran < scenes && seed < static_cast<unsigned>(5 * scenes + 40); ++seed) {
     const RandomBodyScene rs = random_body_scene(seed);
