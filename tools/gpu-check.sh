@@ -25,8 +25,8 @@
 #   frames its figures show kept; the plots need matplotlib, which the GPU machine lacks: fetch
 #   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is; chebyshev
 #   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated;
-#   paper1m the same three solvers on the paper's (corrected) dam break and Figure 9's wind block
-#   at 1.0M particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
+#   paper1m the same three solvers, and Chebyshev after five plain iterations, on the paper's
+#   (corrected) dam break and Figure 9's wind block at 1.0M particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -199,9 +199,12 @@ if has chebyshev; then
   cheb_radii=(0.025 0.0161290323 0.010638298 0.0067567568)
   [ -z "${CHEBYSHEV_10M:-}" ] || cheb_radii+=(0.005)
   for r in "${cheb_radii[@]}"; do
-    for a in none chebyshev warm; do
+    for a in none chebyshev warm delay5; do
       extra=(--set solver.acceleration=$a)
       [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
+      # Chebyshev after five plain iterations, not two: on the CPU it removed the energy gain of
+      # 7 of 100 random scenes at step 1 (bench/RESULTS.md); measured here before it can be the default.
+      [ $a != delay5 ] || extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5)
       $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
         "${extra[@]}" --csv "$OUT/bench-cuda-tall-$a-r$r.csv" >"$OUT/bench-cuda-tall-$a-r$r.log" 2>&1 &&
         note "$(bench_line tall-$a-r$r "$OUT/bench-cuda-tall-$a-r$r.csv")" ||
@@ -352,9 +355,12 @@ if has paper1m; then
   # Issue 19: the paper's (corrected) dam break and Figure 9's wind block (its wind blowing in its
   # pulses) at 1.0M particles, plain, Chebyshev, and Chebyshev with the warm start (as the chebyshev stage).
   for s in dam_break_73k wind_block_x18_z05; do
-    for a in none chebyshev warm; do
+    for a in none chebyshev warm delay5; do
       extra=(--set solver.acceleration=$a)
       [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
+      # Chebyshev after five plain iterations, not two: on the CPU it removed the energy gain of
+      # 7 of 100 random scenes at step 1 (bench/RESULTS.md); measured here before it can be the default.
+      [ $a != delay5 ] || extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5)
       $BIN bench scenes/$s.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
         "${extra[@]}" --csv "$OUT/bench-cuda-1m-$s-$a.csv" >"$OUT/bench-cuda-1m-$s-$a.log" 2>&1 &&
         note "$(bench_line 1m-$s-$a "$OUT/bench-cuda-1m-$s-$a.csv")" ||
