@@ -26,6 +26,13 @@ add_test(NAME PlotBodiesScript
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bodies_test.py ${PROJECT_SOURCE_DIR}/tools/plot-bodies.py)
 set_tests_properties(PlotBodiesScript PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# tools/plot-scaling.py, issue 19's iterations and ms a step against particles: synthetic bench
+# CSVs plotted with their points in order and their growth printed back, bad CSVs exit 2 naming
+# the file and leave no PNG, no matplotlib exits 3. Skipped (77) without matplotlib.
+add_test(NAME PlotScalingScript
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_scaling_test.py ${PROJECT_SOURCE_DIR}/tools/plot-scaling.py)
+set_tests_properties(PlotScalingScript PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # tools/reproduce.py, the paper's tables and figures in one command (issue 18): its smallest case
 # (a few steps of every part, coarse particles) into a temporary folder, then
 # tools/check-reproduction.py: the CSVs and plots are there, every table number is finite and

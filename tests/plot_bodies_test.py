@@ -19,11 +19,11 @@ says so and exits 77, ctest's skip (SKIP_RETURN_CODE).
 import math
 import os
 import re
-import shutil
-import struct
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tool_test_support import png_size, python_with_matplotlib, run, write  # noqa: E402
 
 SKIP = 77
 HEADER = ("step,time,body,name,x,y,z,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,"
@@ -62,25 +62,6 @@ def rows(columns=HEADER.split(",")):
                  "tx": 0.0, "ty": 0.0, "tz": 0.0}
             lines.append(",".join(v[c] if isinstance(v[c], str) else repr(v[c]) for c in columns))
     return lines
-
-
-def write(path, lines):
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-
-
-def run(python, tool, args, env=None):
-    p = subprocess.run([python, tool] + args, capture_output=True, text=True, env=env, timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def png_size(path):
-    """(width, height) of a PNG, or None where the file is not one."""
-    with open(path, "rb") as f:
-        head = f.read(33)
-    if len(head) < 33 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
-        return None
-    return struct.unpack(">II", head[16:24])
 
 
 def refusals(python, tool, d):
@@ -163,18 +144,6 @@ def without_matplotlib(python, tool, d):
     check("plot-bodies: needs matplotlib (Debian: apt-get install python3-matplotlib)" in err,
           "no matplotlib: the message says so (got %r)" % err.strip())
     check(not os.path.exists(out), "no matplotlib: no PNG")
-
-
-def python_with_matplotlib():
-    candidates = [sys.executable, shutil.which("python3"), "/usr/bin/python3"]
-    seen = set()
-    for p in candidates:
-        if not p or not os.path.exists(p) or os.path.realpath(p) in seen:
-            continue
-        seen.add(os.path.realpath(p))
-        if subprocess.run([p, "-c", "import matplotlib"], capture_output=True).returncode == 0:
-            return p
-    return None
 
 
 def main():

@@ -1,0 +1,40 @@
+"""What the tests of the Python tools share (plot_bodies_test.py, plot_scaling_test.py): files
+written, a tool run, a PNG's size read, and a Python with matplotlib found."""
+import os
+import shutil
+import struct
+import subprocess
+import sys
+
+
+def write(path, lines):
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def run(python, tool, args, env=None):
+    p = subprocess.run([python, tool] + args, capture_output=True, text=True, env=env, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+def png_size(path):
+    """(width, height) of a PNG, or None where the file is not one."""
+    with open(path, "rb") as f:
+        head = f.read(33)
+    if len(head) < 33 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        return None
+    return struct.unpack(">II", head[16:24])
+
+
+def python_with_matplotlib():
+    """This Python, the python3 on the PATH or /usr/bin/python3 (Debian's python3-matplotlib
+    serves the last, which need not be the first on the PATH), whichever has matplotlib first."""
+    candidates = [sys.executable, shutil.which("python3"), "/usr/bin/python3"]
+    seen = set()
+    for p in candidates:
+        if not p or not os.path.exists(p) or os.path.realpath(p) in seen:
+            continue
+        seen.add(os.path.realpath(p))
+        if subprocess.run([p, "-c", "import matplotlib"], capture_output=True).returncode == 0:
+            return p
+    return None
