@@ -20,12 +20,11 @@ import math
 import os
 import re
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tool_test_support import png_size, python_with_matplotlib, run, write  # noqa: E402
+from tool_test_support import (hidden_matplotlib_env, png_size, run, run_tool_test,  # noqa: E402
+                               write)
 
-SKIP = 77
 HEADER = ("step,time,body,name,x,y,z,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,"
           "vx,vy,vz,wx,wy,wz,fx,fy,fz,tx,ty,tz")
 DT = 0.01
@@ -132,12 +131,9 @@ def plots(python, tool, d):
 
 def without_matplotlib(python, tool, d):
     """(4): a matplotlib package that fails to import, first on the path: exit 3, the message."""
-    fake = os.path.join(d, "fake")
-    os.makedirs(os.path.join(fake, "matplotlib"))
-    write(os.path.join(fake, "matplotlib", "__init__.py"), ["raise ImportError('hidden for the test')"])
+    env = hidden_matplotlib_env(d)
     csv_path = os.path.join(d, "good.csv")
     write(csv_path, rows())
-    env = dict(os.environ, PYTHONPATH=fake)
     out = os.path.join(d, "nompl.png")
     rc, _, err = run(python, tool, [csv_path, "-o", out], env=env)
     check(rc == 3, "no matplotlib: exit status 3 (got %d)" % rc)
@@ -147,23 +143,7 @@ def without_matplotlib(python, tool, d):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    tool = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "tools", "plot-bodies.py")
-    with tempfile.TemporaryDirectory(prefix="plot_bodies_test.") as d:
-        refusals(sys.executable, tool, d)
-        python = python_with_matplotlib()
-        if python is not None:
-            print("with matplotlib through %s" % python)
-            plots(python, tool, d)
-            without_matplotlib(python, tool, d)
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    if python is None:
-        print("SKIP: no Python here has matplotlib (Debian: apt-get install python3-matplotlib); "
-              "the refusals passed, the plots were not tried")
-        return SKIP
-    return 0
+    return run_tool_test("plot-bodies", failures, refusals, plots, without_matplotlib)
 
 
 if __name__ == "__main__":

@@ -8,19 +8,18 @@
     in particle order and the growth of its iterations (the synthetic last over first);
 (2) a CSV without the 'total' phase fails with exit status 2 naming the file and the phase, and
     two files of one solver at one particle count fail naming both; no PNG either time;
-(3) with matplotlib hidden, the tool exits 3 and writes no PNG.
+(3) with matplotlib hidden, the tool says so, exits 3 and writes no PNG.
 The refusals need no matplotlib; the rest is skipped (exit 77, ctest's skip) where no Python
 here has it.
 """
 import os
 import re
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tool_test_support import png_size, python_with_matplotlib, run, write  # noqa: E402
+from tool_test_support import (hidden_matplotlib_env, png_size, run, run_tool_test,  # noqa: E402
+                               write)
 
-SKIP = 77
 HEADER = ("scene,backend,method,fluid_particles,boundary_particles,steps,phase,median_ms,mean_ms,"
           "mean_density_iterations,mean_velocity_iterations")
 PHASES = ("grid", "density", "total", "density_per_iteration", "bare_neighbour_pass")
@@ -86,32 +85,16 @@ def refusals(python, tool, d):
 
 
 def without_matplotlib(python, tool, d):
-    fake = os.path.join(d, "fake")
-    os.makedirs(os.path.join(fake, "matplotlib"))
-    write(os.path.join(fake, "matplotlib", "__init__.py"), ["raise ImportError('hidden for the test')"])
+    env = hidden_matplotlib_env(d)
     out = os.path.join(d, "nompl.png")
-    rc, _, _ = run(python, tool, synthetic(d) + ["-o", out], env=dict(os.environ, PYTHONPATH=fake))
+    rc, _, err = run(python, tool, synthetic(d) + ["-o", out], env=env)
     check(rc == 3, f"no matplotlib: exit status 3 (got {rc})")
+    check("plot-scaling: needs matplotlib" in err, f"no matplotlib: the message says so (got {err.strip()!r})")
     check(not os.path.exists(out), "no matplotlib: no PNG")
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    tool = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "tools", "plot-scaling.py")
-    with tempfile.TemporaryDirectory(prefix="plot_scaling_test.") as d:
-        refusals(sys.executable, tool, d)
-        python = python_with_matplotlib()
-        if python is not None:
-            print(f"with matplotlib through {python}")
-            plots(python, tool, d)
-            without_matplotlib(python, tool, d)
-    if failures:
-        print(f"{len(failures)} check(s) failed")
-        return 1
-    if python is None:
-        print("SKIP: no Python here has matplotlib (Debian: apt-get install python3-matplotlib)")
-        return SKIP
-    return 0
+    return run_tool_test("plot-scaling", failures, refusals, plots, without_matplotlib)
 
 
 if __name__ == "__main__":

@@ -273,6 +273,15 @@ def check_output(out, csv_path):
         raise BadInput("%s: the output is the CSV itself; give another -o" % out)
 
 
+def say_no_matplotlib(prog):
+    """What a tool says where this Python has no matplotlib (it then exits 3)."""
+    print("%s: needs matplotlib (Debian: apt-get install python3-matplotlib)" % prog, file=sys.stderr)
+    system = "/usr/bin/python3"
+    if os.path.exists(system) and os.path.realpath(sys.executable) != os.path.realpath(system):
+        print("%s: (this Python is %s; the Debian package serves %s: try %s %s)"
+              % (prog, sys.executable, system, system, shlex.join(sys.argv)), file=sys.stderr)
+
+
 def import_matplotlib():
     try:
         import matplotlib
@@ -329,12 +338,7 @@ def main(argv=None):
         print("%s: %s" % (PROG, e), file=sys.stderr)
         return 2
     if not import_matplotlib():
-        print("plot-bodies: needs matplotlib (Debian: apt-get install python3-matplotlib)",
-              file=sys.stderr)
-        system = "/usr/bin/python3"
-        if os.path.exists(system) and os.path.realpath(sys.executable) != os.path.realpath(system):
-            print("%s: (this Python is %s; the Debian package serves %s: try %s %s)"
-                  % (PROG, sys.executable, system, system, shlex.join(sys.argv)), file=sys.stderr)
+        say_no_matplotlib(PROG)
         return 3
     steps = len({r[0] for b in bodies for r in b.rows})
     title = "%s: %d bod%s, %d steps" % (a.csv, len(bodies), "y" if len(bodies) == 1 else "ies", steps)

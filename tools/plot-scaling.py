@@ -24,7 +24,6 @@ import argparse
 import importlib.util
 import os
 import re
-import shlex
 import sys
 
 PROG = "plot-scaling"
@@ -42,7 +41,7 @@ def tool(name):
 
 
 bench_table = tool("bench-table.py")  # read(): a bench CSV's counts and phase medians
-plot_bodies = tool("plot-bodies.py")  # the PNG written whole, the output checked, matplotlib found
+plot_bodies = tool("plot-bodies.py")  # the PNG written whole, the output checked, matplotlib found or missed
 BadInput = bench_table.BadInput
 
 
@@ -121,11 +120,7 @@ def main(argv=None):
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2
     if not plot_bodies.import_matplotlib():
-        print(f"{PROG}: needs matplotlib (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
-        system = "/usr/bin/python3"
-        if os.path.exists(system) and os.path.realpath(sys.executable) != os.path.realpath(system):
-            print(f"{PROG}: (this Python is {sys.executable}; the Debian package serves {system}: try "
-                  f"{system} {shlex.join(sys.argv)})", file=sys.stderr)
+        plot_bodies.say_no_matplotlib(PROG)
         return 3
     for label, points in sorted(series.items()):
         print(f"{PROG}: {summary(label, points)}")
