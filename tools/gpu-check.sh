@@ -24,9 +24,10 @@
 #   and figures in full mode (tools/reproduce.py --backend cuda) into $OUT/reproduce, only the
 #   frames its figures show kept; the plots need matplotlib, which the GPU machine lacks: fetch
 #   $OUT/reproduce and run tools/reproduce.py --report-only --out DIR where it is; chebyshev
-#   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated;
-#   paper1m the same three solvers, and Chebyshev after five plain iterations, on the paper's
-#   (corrected) dam break and Figure 9's wind block at 1.0M particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
+#   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated
+#   (Chebyshev, with the warm start, and after five plain iterations: solver_args); paper1m the
+#   same solvers on the paper's (corrected) dam break and Figure 9's wind block at 1.0M
+#   particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -143,6 +144,19 @@ if has sanitize; then
   done
 fi
 
+# The --set arguments of one density solver of the chebyshev and paper1m stages, into `extra`:
+# none, chebyshev, warm (Chebyshev with the warm start), delay5 (Chebyshev after five plain
+# iterations, not two: on the CPU it removed the energy gain of 7 of 100 random scenes at step 1
+# and took a third fewer iterations at 1M, bench/RESULTS.md; measured here before it can be the
+# default).
+solver_args() {
+  case $1 in
+    warm) extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5) ;;
+    delay5) extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5) ;;
+    *) extra=(--set solver.acceleration=$1) ;;
+  esac
+}
+
 bench_line() {  # scene-label csv
   python3 tools/bench-table.py --summary-line "$1" "$2"
 }
@@ -200,11 +214,7 @@ if has chebyshev; then
   [ -z "${CHEBYSHEV_10M:-}" ] || cheb_radii+=(0.005)
   for r in "${cheb_radii[@]}"; do
     for a in none chebyshev warm delay5; do
-      extra=(--set solver.acceleration=$a)
-      [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
-      # Chebyshev after five plain iterations, not two: on the CPU it removed the energy gain of
-      # 7 of 100 random scenes at step 1 (bench/RESULTS.md); measured here before it can be the default.
-      [ $a != delay5 ] || extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5)
+      solver_args $a
       $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
         "${extra[@]}" --csv "$OUT/bench-cuda-tall-$a-r$r.csv" >"$OUT/bench-cuda-tall-$a-r$r.log" 2>&1 &&
         note "$(bench_line tall-$a-r$r "$OUT/bench-cuda-tall-$a-r$r.csv")" ||
@@ -353,14 +363,10 @@ has tall10m && stress_run tall-10m-70steps scenes/tall_dam_break_73k.json --set 
 
 if has paper1m; then
   # Issue 19: the paper's (corrected) dam break and Figure 9's wind block (its wind blowing in its
-  # pulses) at 1.0M particles, plain, Chebyshev, and Chebyshev with the warm start (as the chebyshev stage).
+  # pulses) at 1.0M particles, with the chebyshev stage's solvers (solver_args).
   for s in dam_break_73k wind_block_x18_z05; do
     for a in none chebyshev warm delay5; do
-      extra=(--set solver.acceleration=$a)
-      [ $a != warm ] || extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5)
-      # Chebyshev after five plain iterations, not two: on the CPU it removed the energy gain of
-      # 7 of 100 random scenes at step 1 (bench/RESULTS.md); measured here before it can be the default.
-      [ $a != delay5 ] || extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5)
+      solver_args $a
       $BIN bench scenes/$s.json --backend cuda --steps 50 --warmup 10 --set particle_radius=0.010638298 \
         "${extra[@]}" --csv "$OUT/bench-cuda-1m-$s-$a.csv" >"$OUT/bench-cuda-1m-$s-$a.log" 2>&1 &&
         note "$(bench_line 1m-$s-$a "$OUT/bench-cuda-1m-$s-$a.csv")" ||
