@@ -49,7 +49,8 @@ set(DFPBF_SHADERS
   ${PROJECT_SOURCE_DIR}/shaders/sky.frag ${PROJECT_SOURCE_DIR}/shaders/room.vert
   ${PROJECT_SOURCE_DIR}/shaders/room.frag ${PROJECT_SOURCE_DIR}/shaders/water_depth.frag
   ${PROJECT_SOURCE_DIR}/shaders/water_thickness.frag ${PROJECT_SOURCE_DIR}/shaders/water_smooth.frag
-  ${PROJECT_SOURCE_DIR}/shaders/water_shade.frag
+  ${PROJECT_SOURCE_DIR}/shaders/water_shade.frag ${PROJECT_SOURCE_DIR}/shaders/water_splat.comp
+  ${PROJECT_SOURCE_DIR}/shaders/water_resolve.frag ${PROJECT_SOURCE_DIR}/shaders/sphere_bounds.glsl
   ${PROJECT_SOURCE_DIR}/shaders/diffuse.vert ${PROJECT_SOURCE_DIR}/shaders/diffuse.frag)
 set(DFPBF_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/render/embedded_shaders.h)
 add_custom_command(
@@ -67,6 +68,7 @@ add_library(dfpbf_render STATIC
   gl_program.cpp
   point_renderer.cpp
   water_renderer.cpp
+  water_splat.cpp
   gpu_pass_timer.cpp
   mesh_normals.cpp
   mesh_renderer.cpp

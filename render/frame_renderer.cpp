@@ -166,6 +166,7 @@ void FrameRenderer::draw_buffered(std::size_t count, const RenderBox& container,
   style.water_view = water_view_;
   style.room = container;
   style.water_speed_tint = water_speed_tint_;
+  style.water_splat = water_splat_;
   const Camera camera = camera_for(container);
   impl_->points.draw(camera, count, draw_container_ ? &container : nullptr, style,
                      [&] { impl_->meshes.draw(camera, width_, height_); });
@@ -190,6 +191,12 @@ bool FrameRenderer::read_water_layers(std::vector<float>* raw_depth, std::vector
   if (smoothed_depth) water->read_depth(true, *smoothed_depth);
   if (thickness) water->read_thickness(*thickness);
   return true;
+}
+
+std::string FrameRenderer::water_splat_used() const {
+  const WaterRenderer* water = impl_->points.water();
+  if (!water) return "";
+  return water->last_splat() == WaterSplatMode::compute ? "compute" : "sprites";
 }
 
 static_assert(FrameRenderer::kReadBackSlots == PointRenderer::kReadBackSlots);

@@ -74,6 +74,8 @@ class FrameRenderer {
   void set_water_view(WaterView view) { water_view_ = view; }
   // The water style coloured by speed through the colour map, with the colour bar (default off).
   void set_water_speed_tint(bool on) { water_speed_tint_ = on; }
+  // How the water style's sphere passes are made (render.water_splat; default compute).
+  void set_water_splat(WaterSplatMode mode) { water_splat_ = mode; }
   // The water style's spray, foam and bubbles for the following draws: x, y, z and kind + life
   // a particle (render/water_renderer.h, set_diffuse); empty: none.
   void set_diffuse_particles(const std::vector<float>& xyz_kind_life);
@@ -82,6 +84,8 @@ class FrameRenderer {
   // and the thickness, m. False, nothing read, when no frame was drawn in the water style.
   bool read_water_layers(std::vector<float>* raw_depth, std::vector<float>* smoothed_depth,
                          std::vector<float>* thickness);
+  // How the last water-style draw made its sphere passes (empty before one): "compute" or "sprites".
+  std::string water_splat_used() const;
 
   // Whether frames carry the overlay (render/overlay.h: the colour bar in m/s along the right
   // edge, the simulated time top left; default true), and the time it shows.
@@ -134,6 +138,7 @@ class FrameRenderer {
   RenderStyle style_ = RenderStyle::particles;
   WaterView water_view_ = WaterView::shaded;
   bool water_speed_tint_ = false;
+  WaterSplatMode water_splat_ = WaterSplatMode::compute;
   double time_s_ = 0.0;
   float speed_min_ = 0.0f;
   float body_radius_ = 0.025f;

@@ -40,24 +40,39 @@ GLuint compile(const std::string& what, GLenum type, const char* source) {
 
 }  // namespace
 
+std::string with_include(const char* source, const char* included) {
+  std::string s(source);
+  const std::size_t line_end = s.rfind("#version", 0) == 0 ? s.find('\n') : std::string::npos;
+  const std::size_t at = line_end == std::string::npos ? 0 : line_end + 1;
+  return s.insert(at, std::string(included) + "\n");
+}
+
 GlProgram::GlProgram(const char* name, const char* vertex_source, const char* fragment_source) {
   const std::string n(name);
-  GLuint vs = compile(n + ".vert", GL_VERTEX_SHADER, vertex_source);
-  GLuint fs = 0;
+  GLuint shaders[2] = {compile(n + ".vert", GL_VERTEX_SHADER, vertex_source), 0};
   try {
-    fs = compile(n + ".frag", GL_FRAGMENT_SHADER, fragment_source);
+    shaders[1] = compile(n + ".frag", GL_FRAGMENT_SHADER, fragment_source);
   } catch (...) {
-    glDeleteShader(vs);
+    glDeleteShader(shaders[0]);
     throw;
   }
+  link(n, shaders, 2);
+}
+
+GlProgram::GlProgram(const char* name, const char* compute_source) {
+  const std::string n(name);
+  const GLuint shader = compile(n + ".comp", GL_COMPUTE_SHADER, compute_source);
+  link(n, &shader, 1);
+}
+
+// Links the compiled shaders into the program and deletes them.
+void GlProgram::link(const std::string& name, const unsigned* shaders, int count) {
   const GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
+  for (int k = 0; k < count; ++k) glAttachShader(program, shaders[k]);
   glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  for (int k = 0; k < count; ++k) glDeleteShader(shaders[k]);
   expect_status(program, GL_LINK_STATUS, {glGetProgramiv, glGetProgramInfoLog, glDeleteProgram},
-                "shader program " + n + " does not link");
+                "shader program " + name + " does not link");
   id_ = program;
 }
 

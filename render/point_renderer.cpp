@@ -28,7 +28,8 @@ void check_gl(const char* where) {
 }  // namespace
 
 struct PointRenderer::Gl {
-  GlProgram points{"points", shaders::points_vert, shaders::points_frag};
+  GlProgram points{"points", with_include(shaders::points_vert, shaders::sphere_bounds_glsl).c_str(),
+                   shaders::points_frag};
   GlProgram lines{"lines", shaders::lines_vert, shaders::lines_frag};
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_colour = 0;
@@ -213,7 +214,6 @@ void PointRenderer::draw_points(unsigned vao, std::size_t count, float radius, c
   glUniformMatrix4fv(g.points.uniform("u_view"), 1, GL_FALSE, glm::value_ptr(g.view));
   glUniformMatrix4fv(g.points.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(g.proj));
   glUniform1f(g.points.uniform("u_radius"), radius);
-  glUniform1f(g.points.uniform("u_viewport_height"), static_cast<float>(height_));
   glUniform2f(g.points.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
   glUniform3fv(g.points.uniform("u_light"), 1, kLightTowardsView.data());
   glUniform1f(g.points.uniform("u_speed_min"), style.speed_min);
@@ -279,6 +279,7 @@ void PointRenderer::draw(const Camera& camera, std::size_t particle_count, const
 void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count, const ParticleStyle& style, const std::function<void()>& draw_solids) {
   Gl& g = *gl_;
   if (!g.water) g.water = std::make_unique<WaterRenderer>(width_, height_);
+  g.water->set_splat_mode(style.water_splat);
   g.water->draw_background(camera, &style.room);
   if (draw_solids) {
     draw_solids();
@@ -287,7 +288,7 @@ void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count,
     glDepthFunc(GL_LESS);
   }
   if (g.body_count > 0) draw_points(g.body_vao, g.body_count, style.body_radius, &style.body_colour, style);
-  g.water->draw_water(camera, g.point_vao, particle_count, style.radius, g.msaa_fbo, style.water_view,
+  g.water->draw_water(camera, g.point_vao, g.particle_vbo, particle_count, style.radius, g.msaa_fbo, style.water_view,
                       SpeedTint{style.water_speed_tint, style.speed_min, style.speed_max});
 }
 

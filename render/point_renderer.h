@@ -27,6 +27,7 @@ struct ParticleStyle {
   WaterView water_view = WaterView::shaded;
   RenderBox room;                        // the water style's floor and walls (the container)
   bool water_speed_tint = false;         // the water style coloured by speed (speed_min, speed_max)
+  WaterSplatMode water_splat = WaterSplatMode::compute;  // how the water's sphere passes are made
 };
 
 class PointRenderer {

@@ -4,6 +4,7 @@
 #include "render/gpu_pass_timer.h"
 #include "render/gl_program.h"
 #include "render/render_error.h"
+#include "render/water_splat.h"
 
 #include <glad/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -61,13 +62,22 @@ void bind_texture(int unit, GLuint texture, const GlProgram& program, const char
 
 glm::vec3 unit(const std::array<float, 3>& v) { return glm::normalize(glm::vec3(v[0], v[1], v[2])); }
 
+// Particles 2r apart fill pi/6 of the volume with spheres of r; with spheres of `radius` the
+// summed chords are the thickness times (4/3 pi radius^3) / (2r)^3: the inverse of that share.
+float fill_inverse(float particle_radius, float radius) {
+  const float spacing = 2.0f * particle_radius;
+  return spacing * spacing * spacing / (4.0f / 3.0f * 3.14159265f * radius * radius * radius);
+}
+
 }  // namespace
 
 struct WaterRenderer::Gl {
   GlProgram sky{"sky", shaders::fullscreen_vert, with_sky(shaders::sky_frag).c_str()};
   GlProgram room{"room", shaders::room_vert, shaders::room_frag};
-  GlProgram depth{"water_depth", shaders::points_vert, shaders::water_depth_frag};
-  GlProgram thickness{"water_thickness", shaders::points_vert, shaders::water_thickness_frag};
+  GlProgram depth{"water_depth", with_include(shaders::points_vert, shaders::sphere_bounds_glsl).c_str(),
+                  shaders::water_depth_frag};
+  GlProgram thickness{"water_thickness", with_include(shaders::points_vert, shaders::sphere_bounds_glsl).c_str(),
+                      shaders::water_thickness_frag};
   GlProgram smooth{"water_smooth", shaders::fullscreen_vert, shaders::water_smooth_frag};
   GlProgram shade{"water_shade", shaders::fullscreen_vert, with_sky(shaders::water_shade_frag).c_str()};
   GlProgram diffuse{"diffuse", shaders::diffuse_vert, shaders::diffuse_frag};
@@ -114,9 +124,7 @@ WaterRenderer::WaterRenderer(int width, int height, WaterLook look)
   glEnableVertexAttribArray(0);
   glBindVertexArray(0);
   const char* timed = std::getenv("DFPBF_WATER_PASS_TIMES");
-  if (timed && *timed && std::string(timed) != "0")
-    timer_ = std::make_unique<GpuPassTimer>(
-        std::vector<std::string>{"background", "thickness", "depth", "smoothing", "shading", "diffuse"});
+  timed_ = timed && *timed && std::string(timed) != "0";
   check_gl("WaterRenderer set-up");
 }
 
@@ -176,6 +184,12 @@ void box_faces(const RenderBox& b, float out[36][6]) {
 }  // namespace
 
 void WaterRenderer::draw_background(const Camera& camera, const RenderBox* container) {
+  // The timer's passes are named by the first frame's splat mode.
+  if (timed_ && !timer_) {
+    const bool sprites = splat_mode_ == WaterSplatMode::sprites;
+    timer_ = std::make_unique<GpuPassTimer>(std::vector<std::string>{
+        "background", sprites ? "thickness" : "splat", sprites ? "depth" : "resolve", "smoothing", "shading", "diffuse"});
+  }
   if (timer_) timer_->begin_frame();
   Gl& g = *gl_;
   const glm::mat4 view = view_matrix(camera);
@@ -230,14 +244,18 @@ void WaterRenderer::bind_background() const {
   glViewport(0, 0, width_, height_);
 }
 
-void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
+void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, unsigned point_buffer, std::size_t count,
+                               float particle_radius,
                                unsigned target_fbo, WaterView view_kind, SpeedTint tint) {
   gl_->tint = tint;
   gl_->view = view_matrix(camera);
   gl_->proj = projection_matrix(camera, width_, height_);
   glViewport(0, 0, width_, height_);
   if (timer_) timer_->end_pass(0);  // the background, and what the caller drew into it
-  draw_spheres(point_vao, count, particle_radius);
+  if (splat_mode_ == WaterSplatMode::compute)
+    splat_spheres(point_buffer, count, particle_radius);
+  else
+    draw_spheres(point_vao, count, particle_radius);
   smooth_depth(particle_radius);
   if (timer_) timer_->end_pass(3);
   shade(target_fbo, view_kind);
@@ -253,6 +271,7 @@ void WaterRenderer::draw_water(const Camera& camera, unsigned point_vao, std::si
 // none), then the nearest sphere's depth (into the background's depth buffer too).
 void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float particle_radius) {
   Gl& g = *gl_;
+  last_splat_ = WaterSplatMode::sprites;
   const glm::mat4& view = g.view;
   const glm::mat4& proj = g.proj;
   const float radius = particle_radius * look_.sphere_scale;
@@ -264,7 +283,6 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
     glUniformMatrix4fv(p.uniform("u_view"), 1, GL_FALSE, glm::value_ptr(view));
     glUniformMatrix4fv(p.uniform("u_proj"), 1, GL_FALSE, glm::value_ptr(proj));
     glUniform1f(p.uniform("u_radius"), radius);
-    glUniform1f(p.uniform("u_viewport_height"), static_cast<float>(height_));
     glUniform2f(p.uniform("u_viewport"), static_cast<float>(width_), static_cast<float>(height_));
   };
   glBindFramebuffer(GL_FRAMEBUFFER, g.thickness_fbo);
@@ -276,11 +294,7 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE);
   sprite_uniforms(g.thickness);
-  // Particles 2r apart fill pi/6 of the volume with spheres of r; with spheres of `radius` the
-  // summed chords are the thickness times (4/3 pi radius^3) / (2r)^3.
-  const float spacing = 2.0f * particle_radius;
-  const float fill = 4.0f / 3.0f * 3.14159265f * radius * radius * radius / (spacing * spacing * spacing);
-  glUniform1f(g.thickness.uniform("u_fill_inverse"), 1.0f / fill);
+  glUniform1f(g.thickness.uniform("u_fill_inverse"), fill_inverse(particle_radius, radius));
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
@@ -292,6 +306,29 @@ void WaterRenderer::draw_spheres(unsigned point_vao, std::size_t count, float pa
   sprite_uniforms(g.depth);
   glUniform1i(g.depth.uniform("u_sprite_at_front"), 1);
   if (n > 0) glDrawArrays(GL_POINTS, 0, n);
+  if (timer_) timer_->end_pass(2);
+}
+
+// Passes 2 and 3 by the compute splat (render/water_splat.h), into the same targets.
+void WaterRenderer::splat_spheres(unsigned point_buffer, std::size_t count, float particle_radius) {
+  Gl& g = *gl_;
+  if (!splat_) splat_ = std::make_unique<WaterSplat>(width_, height_, g.raw_depth, g.thickness_tex, g.scene_depth);
+  last_splat_ = WaterSplatMode::compute;
+  const float radius = particle_radius * look_.sphere_scale;
+  const float zero[4] = {0, 0, 0, 0}, none[4] = {kNoWater, 0, 0, 0};
+  glClearTexImage(g.thickness_tex, 0, GL_RED, GL_FLOAT, zero);
+  glClearTexImage(g.raw_depth, 0, GL_RG, GL_FLOAT, none);
+  SplatInputs in;
+  in.particle_buffer = point_buffer;
+  in.count = count;
+  in.sphere_radius = radius;
+  in.fill_inverse = fill_inverse(particle_radius, radius);
+  in.speed = g.tint.on;
+  in.view = glm::value_ptr(g.view);
+  in.proj = glm::value_ptr(g.proj);
+  splat_->splat(in);
+  if (timer_) timer_->end_pass(1);
+  splat_->resolve(in, kNoWater * 0.5f);
   if (timer_) timer_->end_pass(2);
 }
 

@@ -4,6 +4,7 @@
 //      rigid bodies' meshes and the body particles into the same framebuffer;
 //   2. thickness: every particle's chord, summed (additive), depth-tested against the scene;
 //   3. depth: the nearest particle sphere's view-space depth;
+//      (2 and 3 by one compute pass and a resolve, render/water_splat.h, unless told sprites)
 //   4. smoothing: a separable bilateral filter over that depth, silhouettes kept;
 //   5. shading into the caller's framebuffer: normals from the smoothed depth, Fresnel
 //      reflection of the sky, refraction of the background, Beer-Lambert absorption, sun.
@@ -21,6 +22,11 @@
 namespace dfpbf::render {
 
 class GpuPassTimer;
+class WaterSplat;
+
+// How passes 2 and 3 are made (render.water_splat): a compute shader over the particles
+// (render/water_splat.h), or two passes of point sprites through the raster pipeline.
+enum class WaterSplatMode : int { compute = 0, sprites = 1 };
 
 
 // What the shading pass writes: the frame, or one of its terms (for the tests and for looking
@@ -42,16 +48,21 @@ class WaterRenderer {
   WaterRenderer& operator=(const WaterRenderer&) = delete;
 
   const WaterLook& look() const { return look_; }
+  void set_splat_mode(WaterSplatMode mode) { splat_mode_ = mode; }
+  WaterSplatMode splat_mode() const { return splat_mode_; }
+  // How the last draw_water made its sphere passes (for the tests).
+  WaterSplatMode last_splat() const { return last_splat_; }
 
   // Binds the background framebuffer, clears it and draws the sky and, unless null, the
   // container's inner walls and floor. It stays bound: draw what else lies behind the water.
   void draw_background(const Camera& camera, const RenderBox* container);
   // Binds the background framebuffer again (after a caller's pass that bound another).
   void bind_background() const;
-  // Passes 2-5: the first `count` particles of `point_vao` (points.vert's layout), spheres of
+  // Passes 2-5: the first `count` particles of `point_vao` (points.vert's layout; its buffer
+  // `point_buffer`, which the compute splat reads), spheres of
   // particle_radius * look().sphere_scale; the result goes into framebuffer `target_fbo`
   // (colour, and depth through gl_FragDepth), which must be width x height.
-  void draw_water(const Camera& camera, unsigned point_vao, std::size_t count, float particle_radius,
+  void draw_water(const Camera& camera, unsigned point_vao, unsigned point_buffer, std::size_t count, float particle_radius,
                   unsigned target_fbo, WaterView view = WaterView::shaded, SpeedTint tint = {});
 
   // Spray, foam and bubbles drawn by the following draw_water calls, over the shaded water: 4
@@ -69,6 +80,7 @@ class WaterRenderer {
  private:
   // draw_water's passes, with the camera's matrices of the frame (kept in Gl).
   void draw_spheres(unsigned point_vao, std::size_t count, float particle_radius);
+  void splat_spheres(unsigned point_buffer, std::size_t count, float particle_radius);
   void smooth_depth(float particle_radius);
   void shade(unsigned target_fbo, WaterView view_kind);
   void draw_diffuse(unsigned target_fbo, float particle_radius);
@@ -77,8 +89,12 @@ class WaterRenderer {
   // Where DFPBF_WATER_PASS_TIMES is set (not empty, not 0): each pass's GPU time, printed to stderr as
   // medians when the renderer goes (gpu_pass_timer.h).
   std::unique_ptr<GpuPassTimer> timer_;
+  std::unique_ptr<WaterSplat> splat_;  // made by the first compute splat
   int width_, height_;
   WaterLook look_;
+  WaterSplatMode splat_mode_ = WaterSplatMode::compute;
+  WaterSplatMode last_splat_ = WaterSplatMode::compute;
+  bool timed_ = false;  // DFPBF_WATER_PASS_TIMES asked for the timer
 };
 
 }  // namespace dfpbf::render

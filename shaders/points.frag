@@ -19,7 +19,10 @@ void main() {
   vec3 d = normalize(vec3(ndc.x / u_proj[0][0], ndc.y / u_proj[1][1], -1.0));
   vec3 c = v_center_view;
   float b = dot(d, c);
-  float disc = b * b - (dot(c, c) - u_radius * u_radius);
+  // r^2 less the ray's squared distance from the centre: b^2 - (|c|^2 - r^2) in a form that
+  // does not cancel two numbers of the distance's size (which loses a millimetre at 2 m).
+  vec3 e = c - b * d;
+  float disc = u_radius * u_radius - dot(e, e);
   if (disc < 0.0) discard;
   float t = b - sqrt(disc);
   if (t <= 0.0) discard;

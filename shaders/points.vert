@@ -4,13 +4,15 @@
 // the layout CUDA writes into the buffer directly (cuda/render_attributes.cu). Colour from the
 // speed through the ramp of render/colour_map.cpp,
 // t = sqrt(clamp((speed - speed_min) / (speed_max - speed_min), 0, 1)), or one fixed colour
-// for body particles (u_fixed_colour_on).
+// for body particles (u_fixed_colour_on). The sprite is the square about the centre's image
+// that holds the sphere's whole projection (sphere_pixel_bounds, shaders/sphere_bounds.glsl,
+// included before this).
 layout(location = 0) in vec4 a_position_speed;
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
 uniform float u_radius;
-uniform float u_viewport_height;
+uniform vec2 u_viewport;
 uniform float u_speed_min;
 uniform float u_speed_max;
 uniform vec3 u_stops[4];
@@ -44,7 +46,9 @@ void main() {
   vec3 q = p.xyz;
   if (u_sprite_at_front && p.z < -u_radius) q *= (p.z + u_radius) / p.z;
   gl_Position = u_proj * vec4(q, 1.0);
-  // The projected diameter r * P11 * H / w, with room for the perspective bulge.
-  float w = max(gl_Position.w, 1e-6);
-  gl_PointSize = clamp(1.3 * u_radius * u_proj[1][1] * u_viewport_height / w + 2.0, 1.0, 511.0);
+  // Twice the farthest side of the sphere's box from the centre's image, and a pixel of margin.
+  vec4 box = sphere_pixel_bounds(p.xyz, u_radius, u_proj, u_viewport);
+  vec2 centre = (p.xy / -p.z * vec2(u_proj[0][0], u_proj[1][1]) * 0.5 + 0.5) * u_viewport;
+  vec2 reach = max(centre - box.xy, box.zw - centre);
+  gl_PointSize = p.z < 0.0 ? clamp(2.0 * max(reach.x, reach.y) + 2.0, 1.0, 511.0) : 1.0;
 }

@@ -22,7 +22,8 @@ void main() {
   vec3 d = normalize(vec3(ndc.x / u_proj[0][0], ndc.y / u_proj[1][1], -1.0));
   vec3 c = v_center_view;
   float b = dot(d, c);
-  float disc = b * b - (dot(c, c) - u_radius * u_radius);
+  vec3 e = c - b * d;  // the ray's nearest approach to the centre (points.frag says why)
+  float disc = u_radius * u_radius - dot(e, e);
   if (disc < 0.0) discard;
   float t = b - sqrt(disc);
   if (t <= 0.0) discard;

@@ -5,7 +5,9 @@
 #            b1bd15c the 8,664-particle dam break that is now scenes/small_dam_break.json)
 #   1m       a synthetic 1M-particle set: the 73.4k dam break's box and block at r = 0.010638298 (just above 1/94)
 #            (about 1.0M fluid particles in their initial lattice), no steps (--render-only)
-# each also as CASE-water, the same in the water style (--style water; docs/rendering.md),
+# each also as CASE-water, the same in the water style (--style water; docs/rendering.md), and as
+# CASE-water-sprites, the water style with its sphere passes as point sprites instead of the
+# compute splat (--set render.water_splat=sprites),
 # and writes one CSV row a case to $OUT/bench-render.csv (logs and the bench CSVs beside it):
 #   case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,
 #   median_readback_ms,median_png_ms,frame_path_ms,frames_per_s,commit
@@ -13,7 +15,8 @@
 # pipelined (PNGs on the workers), from the first timed frame to the last PNG written.
 #
 #   tools/bench-render.sh [--build DIR] [--backend auto|cpu|cuda] [--width W] [--height H]
-#                         [--frames N] [CASE ...]   (cases: default 1m default-water 1m-water; default: all)
+#                         [--frames N] [CASE ...]   (cases: default 1m default-water 1m-water
+#                         default-water-sprites 1m-water-sprites; default: all)
 # OUT (environment) names the output folder; default bench/out/render.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,12 +28,12 @@ while [ $# -gt 0 ]; do
     --width) width=$2; shift 2 ;;
     --height) height=$2; shift 2 ;;
     --frames) frames=$2; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     -*) echo "bench-render.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
-[ ${#cases[@]} -gt 0 ] || cases=(default 1m default-water 1m-water)
+[ ${#cases[@]} -gt 0 ] || cases=(default 1m default-water 1m-water default-water-sprites 1m-water-sprites)
 bin=$build/dfpbf
 [ -x "$bin" ] || { echo "bench-render.sh: no $bin (build first: tools/build.sh)" >&2; exit 2; }
 out=${OUT:-bench/out/render}
@@ -41,14 +44,17 @@ csv=$out/bench-render.csv
 echo "case,renderer,backend,particles,width,height,frames,median_attributes_ms,median_render_ms,median_readback_ms,median_png_ms,frame_path_ms,frames_per_s,commit" >"$csv"
 
 for c in "${cases[@]}"; do
-  style=particles
-  case "$c" in *-water) style=water ;; esac
-  case "${c%-water}" in
+  style=particles splat=()
+  base=${c%-sprites}
+  [ "$base" = "$c" ] || splat=(--set render.water_splat=sprites)
+  case "$base" in *-water) style=water ;; *) [ ${#splat[@]} -eq 0 ] || base=bad ;; esac
+  case "${base%-water}" in
     default) args=(scenes/default.json --render --steps 20 --warmup 0) ;;
     1m) args=(scenes/dam_break_73k.json --render-only --set particle_radius=0.010638298) ;;
-    *) echo "bench-render.sh: unknown case '$c' (default, 1m, default-water, 1m-water)" >&2; exit 2 ;;
+    *) echo "bench-render.sh: unknown case '$c' (default, 1m, default-water, 1m-water, default-water-sprites," \
+         "1m-water-sprites)" >&2; exit 2 ;;
   esac
-  args+=(--style "$style")
+  args+=(--style "$style" "${splat[@]}")
   log=$out/bench-render-$c.log
   if ! "$bin" bench "${args[@]}" --backend "$backend" --frames "$frames" --width "$width" --height "$height" \
        --csv "$out/bench-render-$c-phases.csv" --frames-dir "$out/frames-$c" >"$log" 2>&1; then

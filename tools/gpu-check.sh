@@ -260,10 +260,14 @@ if has render; then
   fi
   # Issue 20: where the water style's 1M draw goes, pass by pass (GL timestamps; the waits for
   # them slow this run's frame path a little, so its other figures are not the bench's).
-  DFPBF_WATER_PASS_TIMES=1 $BIN bench scenes/dam_break_73k.json --render-only --set particle_radius=0.010638298 \
-    --style water --backend cuda --frames 30 --width 1920 --height 1080 --csv "$OUT/render/water-passes-1m.csv" \
-    --frames-dir "$OUT/render/frames-water-passes" >"$OUT/render/water-passes-1m.log" 2>&1
-  note "water passes 1M 1920x1080: rc $? $(grep -E 'GPU time by pass' "$OUT/render/water-passes-1m.log")"
+  for splat in compute sprites; do
+    rm -rf "$OUT/render/frames-water-passes"
+    DFPBF_WATER_PASS_TIMES=1 $BIN bench scenes/dam_break_73k.json --render-only --set particle_radius=0.010638298 \
+      --set render.water_splat=$splat --style water --backend cuda --frames 30 --width 1920 --height 1080 \
+      --csv "$OUT/render/water-passes-1m-$splat.csv" --frames-dir "$OUT/render/frames-water-passes" \
+      >"$OUT/render/water-passes-1m-$splat.log" 2>&1
+    note "water passes 1M 1920x1080, $splat: rc $? $(grep -E 'GPU time by pass' "$OUT/render/water-passes-1m-$splat.log")"
+  done
   rm -rf "$OUT/render/frames-water-passes"
 fi
 

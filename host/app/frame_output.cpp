@@ -33,6 +33,8 @@ FrameOutput::FrameOutput(const FrameSettings& settings, const Scene& scene, cons
   diffuse_ = wants_diffuse_particles(scene, style_);
   speed_tint_ = style_ == "water" && look.water_speed_tint;
   renderer_->set_water_speed_tint(speed_tint_);
+  renderer_->set_water_splat(look.water_splat == "sprites" ? render::WaterSplatMode::sprites
+                                                            : render::WaterSplatMode::compute);
   diffuse_params_ = make_diffuse_params(scene, 0.0, 0);
   box_.min = to_vec3(scene.container.min);
   box_.max = to_vec3(scene.container.max);

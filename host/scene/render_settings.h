@@ -27,6 +27,7 @@ struct RenderSettings {
   bool show_boundary = false;          // draw the container's boundary particles, in one colour
   std::string style = "particles";     // "particles" (lit spheres by speed) or "water" (dfpbf run --style wins)
   bool water_speed_tint = false;       // the water style coloured by speed (speed_min to speed_max), with the colour bar
+  std::string water_splat = "compute";  // the water style's sphere passes: "compute" or "sprites"
   // The water style's spray, foam and bubbles (cuda/physics/diffuse_particles.cuh), which the
   // backend computes for the frames (engine/diffuse_params.h): at most this many (0: none), each
   // living between half of foam_lifetime and all of it.

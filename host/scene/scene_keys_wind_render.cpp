@@ -162,6 +162,11 @@ Section<RenderSettings> render_section() {
   d.boolean("water_speed_tint", &RenderSettings::water_speed_tint,
             "the water style's water coloured by speed through the particle style's colour map (`speed_min` to "
             "`speed_max`), with its colour bar, instead of the sea colour");
+  d.choice("water_splat", &RenderSettings::water_splat, {"compute", "sprites"},
+           "how the water style finds each pixel's nearest particle sphere and its thickness: `compute`, one compute "
+           "pass over the particles; `sprites`, two passes of point sprites through the raster pipeline, which data-"
+           "centre GPUs such as the H100 have little of. The images are the same "
+           "([rendering.md](rendering.md#the-water-style))");
   d.integer("foam_max_particles", &RenderSettings::foam_max_particles, 0, 100000000,
             "an integer from 0 to 100000000",
             "the water style's cap on spray, foam and bubble particles, generated where the water traps air, breaks "
