@@ -77,6 +77,22 @@ WaterSplat::~WaterSplat() {
   glDeleteVertexArrays(1, &g.empty_vao);
 }
 
+namespace {
+
+// One pass of water_splat.comp over `count` particles, in dispatches of at most the 65535
+// groups that GL guarantees (4.2M particles).
+void dispatch(const GlProgram& p, std::size_t count, int pass) {
+  constexpr std::size_t kMostGroups = 65535;
+  glUniform1i(p.uniform("u_pass"), pass);
+  for (std::size_t first = 0; first < count; first += kMostGroups * kLocalSize) {
+    const std::size_t left = (count - first + kLocalSize - 1) / kLocalSize;
+    glUniform1ui(p.uniform("u_first"), static_cast<GLuint>(first));
+    glDispatchCompute(static_cast<GLuint>(left < kMostGroups ? left : kMostGroups), 1, 1);
+  }
+}
+
+}  // namespace
+
 void WaterSplat::splat(const SplatInputs& in) {
   Gl& g = *gl_;
   // No water: the largest positive float's bits win no minimum; no thickness; speed 0.
@@ -101,17 +117,14 @@ void WaterSplat::splat(const SplatInputs& in) {
   glUniform1ui(p.uniform("u_count"), static_cast<GLuint>(in.count));
   glUniform1f(p.uniform("u_fill_inverse"), in.fill_inverse);
   glUniform1f(p.uniform("u_thickness_scale"), kThicknessScale);
-  const GLuint groups = static_cast<GLuint>((in.count + kLocalSize - 1) / kLocalSize);
   // The framebuffer writes of the background (its depth) before the splat reads them.
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                   GL_SHADER_STORAGE_BARRIER_BIT);
-  glUniform1i(p.uniform("u_pass"), 0);
-  glDispatchCompute(groups, 1, 1);
+  dispatch(p, in.count, 0);
   if (in.speed) {
     // The second pass compares with the finished minimum.
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    glUniform1i(p.uniform("u_pass"), 1);
-    glDispatchCompute(groups, 1, 1);
+    dispatch(p, in.count, 1);
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
   glUseProgram(0);

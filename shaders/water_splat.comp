@@ -26,6 +26,7 @@ uniform mat4 u_view;
 uniform mat4 u_proj;
 uniform float u_radius;
 uniform vec2 u_viewport;
+uniform uint u_first;  // the first particle of this dispatch (one holds at most 65535 groups)
 uniform uint u_count;
 uniform float u_fill_inverse;     // as water_thickness.frag's
 uniform float u_thickness_scale;  // fixed-point units a metre
@@ -37,7 +38,7 @@ float window_depth(vec3 view_point) {
 }
 
 void main() {
-  uint i = gl_GlobalInvocationID.x;
+  uint i = u_first + gl_GlobalInvocationID.x;
   if (i >= u_count) return;
   vec4 ps = position_speed[i];
   vec3 c = (u_view * vec4(ps.xyz, 1.0)).xyz;

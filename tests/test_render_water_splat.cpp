@@ -185,6 +185,34 @@ TEST(RenderWaterSplat, SpeedTint) {
   expect_same_water(p, speed, looking_at({0.5f, 0.5f, 2.0f}, {0.5f, 0.5001f, 0.0f}), false, true);
 }
 
+// One dispatch holds at most 65535 groups of 64 (4,194,240 particles): those after them count too.
+TEST(RenderWaterSplat, ParticlesPastOneDispatchAreDrawn) {
+  constexpr int w = 64, h = 48;
+  RENDERER_OR_SKIP(r, w, h);
+  const std::size_t first = 65535u * 64u + 1000u;
+  std::vector<Vec3> p(first, Vec3{0.25f, 0.5f, 0.1f});
+  p.resize(first + 20000, Vec3{0.75f, 0.5f, 0.1f});
+  r->set_style(RenderStyle::water);
+  r->set_overlay(false);
+  r->set_draw_container(false);
+  const Camera c = looking_at({0.5f, 0.5f, 2.0f}, {0.5f, 0.5001f, 0.0f});
+  r->set_camera(c);
+  r->render(p, std::vector<float>(p.size(), 0.0f), {{0, 0, 0}, {1, 1, 0.6f}}, 0.05f, 1.0f);
+  std::vector<float> raw;
+  ASSERT_TRUE(r->read_water_layers(&raw, nullptr, nullptr));
+  ASSERT_EQ(r->water_splat_used(), "compute");
+  const float none = WaterRenderer::no_water() * 0.5f;
+  const glm::mat4 vp = projection_matrix(c, w, h) * view_matrix(c);
+  auto water_at = [&](const Vec3& q) {  // the pixel that shows q
+    const glm::vec4 clip = vp * glm::vec4(q.x, q.y, q.z, 1.0f);
+    const int col = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * w);
+    const int row = static_cast<int>((clip.y / clip.w * 0.5f + 0.5f) * h);
+    return raw[static_cast<std::size_t>(row * w + col)] < none;
+  };
+  EXPECT_TRUE(water_at(p.front())) << "the first dispatch's particles";
+  EXPECT_TRUE(water_at(p.back())) << "the particles after the first dispatch";
+}
+
 TEST(RenderWaterSplat, ComputeIsTheDefault) {
   RENDERER_OR_SKIP(r, kW, kH);
   std::vector<Vec3> p;
