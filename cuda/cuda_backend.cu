@@ -319,6 +319,9 @@ class CudaBackend final : public Backend {
                     stream_);
   }
   void download_diffuse(std::vector<DiffuseParticle>& d) override { diffuse_.download(d, stream_); }
+  long write_diffuse_attributes(void* out, std::size_t capacity, float lifetime) override {
+    return diffuse_.write_render_attributes(static_cast<float4*>(out), capacity, lifetime, stream_);
+  }
   void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                 std::vector<uint32_t>& boundary_offsets,
                                 std::vector<uint32_t>& boundary_indices) override {
@@ -327,15 +330,12 @@ class CudaBackend final : public Backend {
     copy_back(fluid_indices_, fluid_offsets.empty() ? 0 : fluid_offsets.back(), fluid_indices, stream_);
     copy_back(boundary_indices_, boundary_offsets.empty() ? 0 : boundary_offsets.back(), boundary_indices, stream_);
   }
-
   double time_bare_neighbour_pass(int repeats) override;
 
-  // Render attributes for CUDA-GL sharing (cuda/render_attributes.cu): x and v are the state
-  // after the last step, as download() gives them.
+  // CUDA-GL sharing (cuda/render_attributes.cu): x and v after the last step, as download() has them.
   bool write_render_attributes(void* device_float4, std::size_t capacity) override {
     if (capacity < n_)
-      throw std::runtime_error("write_render_attributes: " + std::to_string(capacity) + " slots for " +
-                               std::to_string(n_) + " particles");
+      throw std::runtime_error("render attributes: " + std::to_string(capacity) + " slots for " + std::to_string(n_));
     launch_render_attributes(x_.data(), v_.data(), n_, static_cast<float4*>(device_float4), stream_);
     DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
     return true;

@@ -68,6 +68,29 @@ void DiffuseDevice::download(std::vector<DiffuseParticle>& out, cudaStream_t str
   DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream));
 }
 
+namespace {
+
+struct DiffuseAttributesPhase {
+  const DiffuseParticle* d;
+  float lifetime;
+  float4* out;
+  __device__ void operator()(uint32_t k) const {
+    const DiffuseParticle p = d[k];
+    out[k] = make_float4(p.x.x, p.x.y, p.x.z, diffuse_kind_and_life(p, lifetime));
+  }
+};
+
+}  // namespace
+
+long DiffuseDevice::write_render_attributes(float4* out, std::size_t capacity, float lifetime,
+                                            cudaStream_t stream) const {
+  if (living_ > capacity) return -1;
+  if (living_ > 0)
+    ParticleLauncher(stream, 1).each(living_, DiffuseAttributesPhase{d_.data(), lifetime, out}, "diffuse_attributes");
+  DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream));
+  return static_cast<long>(living_);
+}
+
 std::size_t DiffuseDevice::bytes() const {
   return d_.bytes() + scratch_.bytes() + normal_.bytes() + alive_.bytes() + count_.bytes() + scan_temp_.bytes();
 }

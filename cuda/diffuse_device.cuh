@@ -32,6 +32,10 @@ class DiffuseDevice {
 
   void update(const DiffuseParams& p, const DiffuseFluidView& f, const ParticleLauncher& launch, cudaStream_t stream);
   void download(std::vector<DiffuseParticle>& out, cudaStream_t stream) const;
+  // The renderer's 4 floats of each living particle (diffuse_kind_and_life) into `capacity`
+  // float4 slots at `out` (CUDA-GL sharing), waiting until written; returns how many, or -1,
+  // writing nothing, where they do not fit.
+  long write_render_attributes(float4* out, std::size_t capacity, float lifetime, cudaStream_t stream) const;
   std::size_t bytes() const;
 
  private:

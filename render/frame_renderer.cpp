@@ -19,7 +19,8 @@ struct FrameRenderer::Impl {
   PointRenderer points;
   MeshRenderer meshes;
 #if defined(DFPBF_RENDER_CUDA_SHARING)
-  std::unique_ptr<CudaGlBuffer> shared;  // the particle buffer registered with CUDA
+  std::unique_ptr<CudaGlBuffer> shared;          // the particle buffer registered with CUDA
+  std::unique_ptr<CudaGlBuffer> shared_diffuse;  // the diffuse particles' buffer
 #endif
   bool sharing_failed = false;
   std::string sharing_note;
@@ -34,6 +35,7 @@ struct FrameRenderer::Impl {
 #if defined(DFPBF_RENDER_CUDA_SHARING)
     context.make_current();
     shared.reset();  // unregistered while the buffer and the context still exist
+    shared_diffuse.reset();
 #endif
   }
 };
@@ -121,6 +123,38 @@ bool FrameRenderer::write_particles_from_cuda(std::size_t count,
   return wrote;
 #else
   (void)count;
+  (void)write;
+  return false;
+#endif
+}
+
+bool FrameRenderer::write_diffuse_from_cuda(std::size_t capacity,
+                                            const std::function<long(void* device_float4)>& write) {
+#if defined(DFPBF_RENDER_CUDA_SHARING)
+  Impl& m = *impl_;
+  if (m.sharing_failed) return false;
+  m.context.make_current();
+  WaterRenderer& water = m.points.water_renderer();
+  if (water.ensure_diffuse_capacity(capacity)) m.shared_diffuse.reset();  // storage replaced: register again
+  if (!m.shared_diffuse) {
+    try {
+      m.shared_diffuse = std::make_unique<CudaGlBuffer>(water.diffuse_buffer());
+    } catch (const RenderError&) {
+      return false;  // the particles' registration says why, where it fails too
+    }
+  }
+  long count = -1;
+  m.shared_diffuse->write([&](void* p, std::size_t bytes) {
+    if (bytes < capacity * 4 * sizeof(float))
+      throw RenderError("CUDA-GL sharing: the mapped diffuse buffer has " + std::to_string(bytes) + " bytes");
+    count = write(p);
+    return count >= 0;
+  });
+  if (count < 0) return false;
+  water.set_diffuse_count(static_cast<std::size_t>(count));
+  return true;
+#else
+  (void)capacity;
   (void)write;
   return false;
 #endif

@@ -106,6 +106,11 @@ class FrameRenderer {
   // untouched, where CUDA cannot share it: a build without CUDA, a GL context on another GPU or
   // on Mesa, or a write() that declined. cuda_sharing_note() says which.
   bool write_particles_from_cuda(std::size_t count, const std::function<bool(void* device_float4)>& write);
+  // The same for the water style's spray, foam and bubbles (set_diffuse_particles' layout):
+  // maps the diffuse buffer (grown to `capacity` particles) and calls write(device pointer),
+  // which returns how many it wrote or -1 where it declined; the following draws use that many.
+  // False, the buffer untouched, where CUDA cannot share it or write() declined.
+  bool write_diffuse_from_cuda(std::size_t capacity, const std::function<long(void* device_float4)>& write);
   std::string cuda_sharing_note() const;
 
   // draw() only draws; start_read_back() queues the read-back of the last draw into one of two

@@ -295,9 +295,13 @@ void PointRenderer::draw_water(const Camera& camera, std::size_t particle_count,
 const WaterRenderer* PointRenderer::water() const { return gl_->water.get(); }
 
 void PointRenderer::set_diffuse(const std::vector<float>& xyz_kind_life) {
+  water_renderer().set_diffuse(xyz_kind_life);
+}
+
+WaterRenderer& PointRenderer::water_renderer() {
   Gl& g = *gl_;
   if (!g.water) g.water = std::make_unique<WaterRenderer>(width_, height_);
-  g.water->set_diffuse(xyz_kind_life);
+  return *g.water;
 }
 
 void PointRenderer::draw_container(const RenderBox& container) {

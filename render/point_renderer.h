@@ -68,6 +68,8 @@ class PointRenderer {
   const WaterRenderer* water() const;
   // The water style's spray, foam and bubbles (WaterRenderer::set_diffuse), for the next draws.
   void set_diffuse(const std::vector<float>& xyz_kind_life);
+  // The water renderer, made now if no draw in the water style has made it yet.
+  WaterRenderer& water_renderer();
 
   // Draws the overlay triangles (overlay_triangles(): x, y, r, g, b a vertex, pixels from the
   // top-left) over the last draw(), without depth test; counted in the draw's GPU time.

@@ -85,7 +85,7 @@ struct WaterRenderer::Gl {
   GLuint scene_fbo = 0, thickness_fbo = 0, depth_fbo = 0, tmp_fbo = 0, smooth_fbo = 0;
   GLuint empty_vao = 0, room_vao = 0, room_vbo = 0;
   GLuint diffuse_vao = 0, diffuse_vbo = 0;
-  std::size_t diffuse_count = 0;
+  std::size_t diffuse_count = 0, diffuse_capacity = 0;  // in particles of 4 floats
   glm::mat4 view{1.0f}, proj{1.0f};  // the frame's camera, set by draw_water
   SpeedTint tint;
 };
@@ -187,8 +187,9 @@ void WaterRenderer::draw_background(const Camera& camera, const RenderBox* conta
   // The timer's passes are named by the first frame's splat mode.
   if (timed_ && !timer_) {
     const bool sprites = splat_mode_ == WaterSplatMode::sprites;
-    timer_ = std::make_unique<GpuPassTimer>(std::vector<std::string>{
-        "background", sprites ? "thickness" : "splat", sprites ? "depth" : "resolve", "smoothing", "shading", "diffuse"});
+    timer_ = std::make_unique<GpuPassTimer>(std::vector<std::string>{"background", sprites ? "thickness" : "splat",
+                                                                      sprites ? "depth" : "resolve", "smoothing",
+                                                                      "shading", "diffuse"});
   }
   if (timer_) timer_->begin_frame();
   Gl& g = *gl_;
@@ -397,12 +398,33 @@ void WaterRenderer::shade(unsigned target_fbo, WaterView view_kind) {
 
 void WaterRenderer::set_diffuse(const std::vector<float>& xyz_kind_life) {
   Gl& g = *gl_;
-  g.diffuse_count = xyz_kind_life.size() / 4;
-  glBindBuffer(GL_ARRAY_BUFFER, g.diffuse_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.diffuse_count * 4 * sizeof(float)),
-               g.diffuse_count ? xyz_kind_life.data() : nullptr, GL_STREAM_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  const std::size_t count = xyz_kind_life.size() / 4;
+  ensure_diffuse_capacity(count);
+  if (count > 0) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.diffuse_vbo);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(count * 4 * sizeof(float)), xyz_kind_life.data());
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  }
+  g.diffuse_count = count;
   check_gl("WaterRenderer::set_diffuse");
+}
+
+bool WaterRenderer::ensure_diffuse_capacity(std::size_t count) {
+  Gl& g = *gl_;
+  if (count <= g.diffuse_capacity && g.diffuse_capacity > 0) return false;
+  g.diffuse_capacity = std::max<std::size_t>({count, 2 * g.diffuse_capacity, 1024});
+  glBindBuffer(GL_ARRAY_BUFFER, g.diffuse_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.diffuse_capacity * 4 * sizeof(float)), nullptr,
+               GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  check_gl("WaterRenderer::ensure_diffuse_capacity");
+  return true;
+}
+
+unsigned WaterRenderer::diffuse_buffer() const { return gl_->diffuse_vbo; }
+
+void WaterRenderer::set_diffuse_count(std::size_t count) {
+  gl_->diffuse_count = std::min(count, gl_->diffuse_capacity);
 }
 
 // Spray and foam over the shaded water: soft white discs of half a particle radius, blended,

@@ -69,6 +69,12 @@ class WaterRenderer {
   // floats a particle, x, y, z and kind + life (cuda/physics/diffuse_particles.cuh's kind as
   // the integer part, the share of its lifetime left as the fraction); empty: none.
   void set_diffuse(const std::vector<float>& xyz_kind_life);
+  // The same buffer for CUDA-GL sharing: grows it to hold `count` particles (never shrinks) and
+  // returns true when it replaced its storage (a registration with CUDA must then be made
+  // again); its GL name; how many of its particles the following draws use.
+  bool ensure_diffuse_capacity(std::size_t count);
+  unsigned diffuse_buffer() const;
+  void set_diffuse_count(std::size_t count);
 
   // The view-space depth (m) of the last draw_water, before or after smoothing, bottom row
   // first; pixels without water hold no_water() or more.

@@ -10,6 +10,7 @@
 
 #include "engine/backend_factory.h"
 #include "engine/cuda_backend.h"
+#include "engine/diffuse_params.h"
 #include "engine/simulation.h"
 #include "engine_test_support.h"
 #include "process_test_support.h"
@@ -90,6 +91,45 @@ TEST(RenderInterop, SharedBufferImageEqualsUploadedImage) {
   EXPECT_EQ(far, 0) << "pixels differing by more than one level";
   EXPECT_LE(differing, pixels / 1000) << "pixels differing at all";
   EXPECT_LT(background, pixels * 95 / 100) << "the frame should show particles";
+}
+
+// The spray, foam and bubbles that CUDA writes into the diffuse buffer draw the same water frame
+// as the same particles downloaded, packed and uploaded.
+TEST(RenderInterop, SharedDiffuseImageEqualsUploadedImage) {
+  constexpr int W = 320, H = 180;
+  GPU_RENDERER_OR_SKIP(r, W, H);
+  ASSERT_TRUE(r->on_cuda_device()) << r->device_note();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.3, 0.3, 0.6}, 0.02, "rdfpbf");
+  scene.render.foam_max_particles = 20000;
+  const InitialState st = sample_scene(scene);
+  Simulation sim(scene, make_backend("cuda", scene, st).backend);
+  Backend& b = sim.backend();
+  for (int i = 0; i < 120; ++i) {
+    const StepReport rep = sim.step();
+    b.update_diffuse(make_diffuse_params(scene, rep.dt, rep.step));
+  }
+  const DiffuseParams p = make_diffuse_params(scene, 0.0, 0);
+  std::vector<DiffuseParticle> d;
+  b.download_diffuse(d);
+  ASSERT_GT(d.size(), 10u) << "the dam break should have made spray and foam by now";
+  const std::size_t n = b.fluid_count();
+  const render::RenderBox box{{0, 0, 0}, {1.2f, 0.3f, 0.8f}};
+  const float radius = static_cast<float>(scene.particle_radius);
+  r->set_style(render::RenderStyle::water);
+  ASSERT_TRUE(r->write_particles_from_cuda(n, [&](void* q) { return b.write_render_attributes(q, n); }));
+  long written = -1;
+  ASSERT_TRUE(r->write_diffuse_from_cuda(p.capacity, [&](void* q) {
+    return written = b.write_diffuse_attributes(q, p.capacity, p.lifetime);
+  })) << r->cuda_sharing_note();
+  EXPECT_EQ(written, static_cast<long>(d.size()));
+  r->render_buffered(n, box, radius, 1.0f);
+  const std::vector<uint8_t> shared = r->pixels();
+  std::vector<float> packed;
+  for (const DiffuseParticle& q : d)
+    packed.insert(packed.end(), {q.x.x, q.x.y, q.x.z, diffuse_kind_and_life(q, p.lifetime)});
+  r->set_diffuse_particles(packed);
+  r->render_buffered(n, box, radius, 1.0f);
+  EXPECT_EQ(shared, r->pixels()) << "the same diffuse particles should draw the same frame";
 }
 
 TEST(RenderInterop, CudaRunSharesTheVertexBuffer) {

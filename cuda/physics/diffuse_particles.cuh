@@ -35,6 +35,15 @@ struct DiffuseParticle {
   uint32_t kind;  // DiffuseKind, as last classified
 };
 
+// The fourth of the renderer's 4 floats a diffuse particle (render/water_renderer.h,
+// set_diffuse; after x, y, z): its kind as the integer part, the share of its lifetime left,
+// below 1, as the fraction. The host's upload and the CUDA-GL shared buffer both use it.
+DFPBF_HD inline float diffuse_kind_and_life(const DiffuseParticle& d, float lifetime) {
+  float share = d.life / lifetime;
+  share = share < 0.0f ? 0.0f : (share > 0.999f ? 0.999f : share);
+  return static_cast<float>(d.kind) + share;
+}
+
 // A potential's clamp range (Ihmsen et al.'s tau_min, tau_max).
 struct PotentialRange {
   float lo, hi;

@@ -111,22 +111,36 @@ void FrameOutput::advance_diffuse(Backend& b, double dt, long step) {
   b.update_diffuse(p);
 }
 
-void FrameOutput::fill_buffer(Backend& b) {
-  if (diffuse_) {
-    b.download_diffuse(diffuse_particles_);
-    diffuse_most_ = std::max(diffuse_most_, static_cast<long>(diffuse_particles_.size()));
-    const float lifetime = diffuse_params_.lifetime;
-    diffuse_packed_.resize(4 * diffuse_particles_.size());
-    for (std::size_t k = 0; k < diffuse_particles_.size(); ++k) {
-      const DiffuseParticle& d = diffuse_particles_[k];
-      float* q = diffuse_packed_.data() + 4 * k;
-      q[0] = d.x.x;
-      q[1] = d.x.y;
-      q[2] = d.x.z;
-      q[3] = static_cast<float>(d.kind) + std::min(std::max(d.life / lifetime, 0.0f), 0.999f);
+// The diffuse particles into the renderer's buffer: written there by the backend through CUDA-GL
+// sharing where it can, else downloaded, packed and uploaded.
+void FrameOutput::fill_diffuse(Backend& b) {
+  const float lifetime = diffuse_params_.lifetime;
+  if (try_sharing_ && !diffuse_uploaded_) {
+    const std::size_t cap = diffuse_params_.capacity;
+    long count = -1;
+    auto write = [&](void* p) { return count = b.write_diffuse_attributes(p, cap, lifetime); };
+    if (renderer_->write_diffuse_from_cuda(cap, write)) {
+      diffuse_most_ = std::max(diffuse_most_, count);
+      return;
     }
-    renderer_->set_diffuse_particles(diffuse_packed_);
+    diffuse_uploaded_ = true;  // declined or unavailable: upload from now on
   }
+  b.download_diffuse(diffuse_particles_);
+  diffuse_most_ = std::max(diffuse_most_, static_cast<long>(diffuse_particles_.size()));
+  diffuse_packed_.resize(4 * diffuse_particles_.size());
+  for (std::size_t k = 0; k < diffuse_particles_.size(); ++k) {
+    const DiffuseParticle& d = diffuse_particles_[k];
+    float* q = diffuse_packed_.data() + 4 * k;
+    q[0] = d.x.x;
+    q[1] = d.x.y;
+    q[2] = d.x.z;
+    q[3] = diffuse_kind_and_life(d, lifetime);
+  }
+  renderer_->set_diffuse_particles(diffuse_packed_);
+}
+
+void FrameOutput::fill_buffer(Backend& b) {
+  if (diffuse_) fill_diffuse(b);
   const std::size_t n = b.fluid_count();
   if (try_sharing_) {
     shared_ = renderer_->write_particles_from_cuda(n, [&](void* p) { return b.write_render_attributes(p, n); });

@@ -87,6 +87,7 @@ class FrameOutput {
     clock::time_point drawn_at;      // when its draw began
   };
   void fill_buffer(Backend& b);
+  void fill_diffuse(Backend& b);
   void collect_one();
 
   std::unique_ptr<render::FrameRenderer> renderer_;
@@ -103,6 +104,7 @@ class FrameOutput {
   std::vector<DiffuseParticle> diffuse_particles_;
   std::vector<float> diffuse_packed_;
   long diffuse_most_ = 0;
+  bool diffuse_uploaded_ = false;  // the diffuse particles go through the host (no sharing)
   bool try_sharing_ = false;
   bool shared_ = false;  // the last frame's particles came through CUDA-GL sharing
   std::vector<Vec3> x_, v_;

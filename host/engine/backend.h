@@ -270,6 +270,16 @@ class Backend {
   // and neighbour rows; they never act on the fluid. download_diffuse copies them out.
   virtual void update_diffuse(const DiffuseParams& p) = 0;
   virtual void download_diffuse(std::vector<DiffuseParticle>& particles) = 0;
+  // The renderer's 4 floats of each diffuse particle (x, y, z, diffuse_kind_and_life) straight
+  // into `capacity` float4 slots at device_float4 (CUDA-GL sharing); returns how many once
+  // written, or -1, writing nothing, where they are not in device memory (the CPU backend) or
+  // do not fit: the caller then uploads from download_diffuse().
+  virtual long write_diffuse_attributes(void* device_float4, std::size_t capacity, float lifetime) {
+    (void)device_float4;
+    (void)capacity;
+    (void)lifetime;
+    return -1;
+  }
   // The step's neighbour sets (compressed rows, grid order), for the tests.
   virtual void download_neighbour_lists(std::vector<uint32_t>& fluid_offsets, std::vector<uint32_t>& fluid_indices,
                                         std::vector<uint32_t>& boundary_offsets,
