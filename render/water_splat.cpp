@@ -133,8 +133,9 @@ void WaterSplat::splat(const SplatInputs& in) {
 
 void WaterSplat::resolve(const SplatInputs& in, float no_water) {
   Gl& g = *gl_;
-  // The images' writes before the resolve fetches them as textures.
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  // The images' writes before the resolve fetches them as textures (and before the next
+  // frame's clears).
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   glBindFramebuffer(GL_FRAMEBUFFER, g.resolve_fbo);
   glViewport(0, 0, width_, height_);
   glEnable(GL_DEPTH_TEST);
