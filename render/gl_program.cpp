@@ -47,6 +47,12 @@ std::string with_include(const char* source, const char* included) {
   return s.insert(at, std::string(included) + "\n");
 }
 
+void bind_texture_unit(int unit, unsigned texture, const GlProgram& program, const char* name) {
+  glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glUniform1i(program.uniform(name), unit);
+}
+
 GlProgram::GlProgram(const char* name, const char* vertex_source, const char* fragment_source) {
   const std::string n(name);
   GLuint shaders[2] = {compile(n + ".vert", GL_VERTEX_SHADER, vertex_source), 0};

@@ -9,6 +9,11 @@ namespace dfpbf::render {
 // GLSL has no #include: `source` with `included` inserted after its #version line.
 std::string with_include(const char* source, const char* included);
 
+class GlProgram;
+// Binds the 2D texture to texture unit `unit` and points the program's sampler `name` at it
+// (the program in use).
+void bind_texture_unit(int unit, unsigned texture, const GlProgram& program, const char* name);
+
 class GlProgram {
  public:
   // Throws RenderError with the compiler's log, naming the shader.

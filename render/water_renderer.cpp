@@ -54,12 +54,6 @@ GLuint make_framebuffer(GLuint colour, GLuint depth, const char* what) {
   return f;
 }
 
-void bind_texture(int unit, GLuint texture, const GlProgram& program, const char* name) {
-  glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glUniform1i(program.uniform(name), unit);
-}
-
 glm::vec3 unit(const std::array<float, 3>& v) { return glm::normalize(glm::vec3(v[0], v[1], v[2])); }
 
 // Particles 2r apart fill pi/6 of the volume with spheres of r; with spheres of `radius` the
@@ -348,11 +342,11 @@ void WaterRenderer::smooth_depth(float particle_radius) {
   GLuint source = g.raw_depth;
   for (int pass = 0; pass < std::max(look_.filter_passes, 1); ++pass) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.tmp_fbo);
-    bind_texture(0, source, g.smooth, "u_depth");
+    bind_texture_unit(0, source, g.smooth, "u_depth");
     glUniform2f(g.smooth.uniform("u_step"), 1.0f / static_cast<float>(width_), 0.0f);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindFramebuffer(GL_FRAMEBUFFER, g.smooth_fbo);
-    bind_texture(0, g.tmp_depth, g.smooth, "u_depth");
+    bind_texture_unit(0, g.tmp_depth, g.smooth, "u_depth");
     glUniform2f(g.smooth.uniform("u_step"), 0.0f, 1.0f / static_cast<float>(height_));
     glDrawArrays(GL_TRIANGLES, 0, 3);
     source = g.smooth_depth;
@@ -372,11 +366,11 @@ void WaterRenderer::shade(unsigned target_fbo, WaterView view_kind) {
   glDepthMask(GL_TRUE);
   const GlProgram& s = g.shade;
   glUseProgram(s.id());
-  bind_texture(0, g.scene_colour, s, "u_scene_colour");
-  bind_texture(1, g.scene_depth, s, "u_scene_depth");
-  bind_texture(2, g.smooth_depth, s, "u_water_depth");
-  bind_texture(3, g.thickness_tex, s, "u_thickness");
-  bind_texture(4, g.raw_depth, s, "u_raw_depth");
+  bind_texture_unit(0, g.scene_colour, s, "u_scene_colour");
+  bind_texture_unit(1, g.scene_depth, s, "u_scene_depth");
+  bind_texture_unit(2, g.smooth_depth, s, "u_water_depth");
+  bind_texture_unit(3, g.thickness_tex, s, "u_thickness");
+  bind_texture_unit(4, g.raw_depth, s, "u_raw_depth");
   glUniform1i(s.uniform("u_speed_tint"), g.tint.on ? 1 : 0);
   glUniform1f(s.uniform("u_speed_min"), g.tint.speed_min);
   glUniform1f(s.uniform("u_speed_max"), g.tint.speed_max);

@@ -32,12 +32,6 @@ void check_gl(const char* where) {
   if (e != GL_NO_ERROR) throw RenderError(std::string("OpenGL error ") + std::to_string(e) + " in " + where);
 }
 
-void bind_uint_texture(int unit, GLuint texture, const GlProgram& p, const char* name) {
-  glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glUniform1i(p.uniform(name), unit);
-}
-
 }  // namespace
 
 struct WaterSplat::Gl {
@@ -144,9 +138,9 @@ void WaterSplat::resolve(const SplatInputs& in, float no_water) {
   glDisable(GL_BLEND);
   const GlProgram& p = g.resolve;
   glUseProgram(p.id());
-  bind_uint_texture(0, g.depth_bits, p, "u_depth_bits");
-  bind_uint_texture(1, g.thickness_fixed, p, "u_thickness_fixed");
-  bind_uint_texture(2, g.speed_bits, p, "u_speed_bits");
+  bind_texture_unit(0, g.depth_bits, p, "u_depth_bits");
+  bind_texture_unit(1, g.thickness_fixed, p, "u_thickness_fixed");
+  bind_texture_unit(2, g.speed_bits, p, "u_speed_bits");
   glUniformMatrix4fv(p.uniform("u_proj"), 1, GL_FALSE, in.proj);
   glUniform1f(p.uniform("u_no_water"), no_water);
   glUniform1f(p.uniform("u_thickness_scale"), kThicknessScale);

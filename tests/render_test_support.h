@@ -29,6 +29,18 @@ inline std::array<float, 3> pixel(const render::FrameRenderer& r, int col, int r
   return {px[i] / 255.0f, px[i + 1] / 255.0f, px[i + 2] / 255.0f};
 }
 
+// The water tests' camera: from eye towards target, z up, 40 degrees, clip planes 0.05-20 m.
+inline render::Camera water_test_camera(const Vec3& eye, const Vec3& target) {
+  render::Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.up = {0, 0, 1};
+  c.fov_y_deg = 40.0f;
+  c.near_plane = 0.05f;
+  c.far_plane = 20.0f;
+  return c;
+}
+
 inline bool is_background(const std::array<float, 3>& c) {
   for (int k = 0; k < 3; ++k)
     if (std::abs(c[k] - render::kBackground[k]) > 2.5f / 255.0f) return false;

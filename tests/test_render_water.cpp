@@ -38,16 +38,7 @@ void add_block(std::vector<Vec3>& p, float x0, float x1, float y0, float y1, flo
       for (float x = x0 + kR; x < x1; x += s) p.push_back({x, y, z});
 }
 
-Camera looking_at(const Vec3& eye, const Vec3& target) {
-  Camera c;
-  c.eye = eye;
-  c.target = target;
-  c.up = {0, 0, 1};
-  c.fov_y_deg = 40.0f;
-  c.near_plane = 0.05f;
-  c.far_plane = 20.0f;
-  return c;
-}
+Camera looking_at(const Vec3& eye, const Vec3& target) { return dfpbf::test::water_test_camera(eye, target); }
 
 // The world point a pixel (column, row from the bottom) of view-space depth z shows.
 glm::vec3 world_point(const Camera& c, int col, int row, float z) {

@@ -36,16 +36,7 @@ void add_block(std::vector<Vec3>& p, float x0, float x1, float y0, float y1, flo
       for (float x = x0 + kR; x < x1; x += s) p.push_back({x, y, z});
 }
 
-Camera looking_at(const Vec3& eye, const Vec3& target) {
-  Camera c;
-  c.eye = eye;
-  c.target = target;
-  c.up = {0, 0, 1};
-  c.fov_y_deg = 40.0f;
-  c.near_plane = 0.05f;
-  c.far_plane = 20.0f;
-  return c;
-}
+Camera looking_at(const Vec3& eye, const Vec3& target) { return dfpbf::test::water_test_camera(eye, target); }
 
 // Brute force: the nearest front hit (view-space depth) of the pixel's ray over all spheres of
 // radius sphere_scale * kR, as the shaders compute it; no_water where none.
