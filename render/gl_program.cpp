@@ -47,6 +47,11 @@ std::string with_include(const char* source, const char* included) {
   return s.insert(at, std::string(included) + "\n");
 }
 
+void check_gl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw RenderError(std::string("OpenGL error ") + std::to_string(e) + " in " + where);
+}
+
 void bind_texture_unit(int unit, unsigned texture, const GlProgram& program, const char* name) {
   glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
   glBindTexture(GL_TEXTURE_2D, texture);

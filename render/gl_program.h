@@ -9,6 +9,9 @@ namespace dfpbf::render {
 // GLSL has no #include: `source` with `included` inserted after its #version line.
 std::string with_include(const char* source, const char* included);
 
+// Throws RenderError naming `where` when GL has an error pending.
+void check_gl(const char* where);
+
 class GlProgram;
 // Binds the 2D texture to texture unit `unit` and points the program's sampler `name` at it
 // (the program in use).

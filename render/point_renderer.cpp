@@ -18,15 +18,6 @@
 
 namespace dfpbf::render {
 
-namespace {
-
-void check_gl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw RenderError(std::string("OpenGL error ") + std::to_string(e) + " in " + where);
-}
-
-}  // namespace
-
 struct PointRenderer::Gl {
   GlProgram points{"points", with_include(shaders::points_vert, shaders::sphere_bounds_glsl).c_str(),
                    shaders::points_frag};

@@ -23,11 +23,6 @@ namespace {
 
 constexpr float kNoWater = 1e30f;  // the depth of a pixel without water
 
-void check_gl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw RenderError(std::string("OpenGL error ") + std::to_string(e) + " in " + where);
-}
-
 // Shaders that use the sky (sky.glsl) have no version line of their own: GLSL has no #include.
 std::string with_sky(const char* body) { return std::string("#version 450 core\n") + shaders::sky_glsl + body; }
 

@@ -27,11 +27,6 @@ GLuint make_uint_image(int width, int height) {
   return t;
 }
 
-void check_gl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw RenderError(std::string("OpenGL error ") + std::to_string(e) + " in " + where);
-}
-
 }  // namespace
 
 struct WaterSplat::Gl {
