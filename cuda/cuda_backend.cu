@@ -128,7 +128,7 @@ class CudaBackend final : public Backend {
     // Counts go straight into the offset arrays and are scanned in place (CUB allows it).
     const CountNeighboursPhase count{fluid, boundary, n_, config_.kernel.h2, fluid_offsets_.data(),
                                      boundary_offsets_.data()};
-    launch_.each(n_ + 1, count, "count_neighbours");
+    launch_.each_lanes(n_ + 1, count, "count_neighbours");
     scan_in_place(fluid_offsets_);
     scan_in_place(boundary_offsets_);
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_->fluid_total, fluid_offsets_.data() + n_, sizeof(uint32_t),
@@ -138,10 +138,10 @@ class CudaBackend final : public Backend {
     DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
     fluid_indices_.grow(host_->fluid_total);
     boundary_indices_.grow(host_->boundary_total);
-    launch_.each(n_,
-                 FillNeighboursPhase{fluid, boundary, config_.kernel.h2, fluid_offsets_.data(), fluid_indices_.data(),
-                                     boundary_offsets_.data(), boundary_indices_.data()},
-                 "fill_neighbours");
+    launch_.each_lanes(n_,
+                       FillNeighboursPhase{fluid, boundary, config_.kernel.h2, fluid_offsets_.data(),
+                                           fluid_indices_.data(), boundary_offsets_.data(), boundary_indices_.data()},
+                       "fill_neighbours");
     return ParticleFault{};
   }
 

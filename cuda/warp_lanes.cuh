@@ -23,6 +23,25 @@ struct WarpLanes {
     return x;
   }
   __device__ Vec3 sum(Vec3 v) const { return Vec3{sum(v.x), sum(v.y), sum(v.z)}; }
+
+  // Only the group's own L lanes take part below, so groups of one warp may run loops of
+  // different lengths (their rows differ); the group's lanes run the same number of times.
+  __device__ uint32_t group_mask() const {
+    const uint32_t first_lane = (threadIdx.x & 31u) & ~static_cast<uint32_t>(L - 1);
+    return (L == 32 ? 0xffffffffu : ((1u << L) - 1u)) << first_lane;
+  }
+  // Hits of one round over L candidates (lane l takes the l-th): the hits of lanes below this
+  // one, and the group's hits into *hits; so hits are numbered in candidate order.
+  __device__ uint32_t hits_below(bool hit, uint32_t* hits) const {
+    const uint32_t mask = group_mask();
+    const uint32_t ballot = __ballot_sync(mask, hit) & mask;
+    *hits = static_cast<uint32_t>(__popc(ballot));
+    return static_cast<uint32_t>(__popc(ballot & ((1u << (threadIdx.x & 31u)) - 1u)));
+  }
+  // Lane 0's `writes` for the whole group: a group repeating the last particle writes nothing.
+  __device__ bool group_writes(bool writes) const {
+    return __shfl_sync(group_mask(), writes ? 1 : 0, 0, L) != 0;
+  }
 };
 
 }  // namespace dfpbf

@@ -195,34 +195,45 @@ TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
   }
 }
 
+// The rows are filled by L threads a particle (for_each_point_near_numbered): for each lane
+// count, the sets must be brute force's, and in the one-thread walk's order, which visits the
+// grid's slots in increasing order (rows of cells in key order, each a contiguous range).
 TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
   const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
-  auto gpu = test::make_gpu(scene, st);
-  gpu->predict(0.0f);
-  ASSERT_FALSE(gpu->build_neighbourhoods().found);
-  std::vector<uint32_t> fo, fi, bo, bi;
-  gpu->download_neighbour_lists(fo, fi, bo, bi);
-  const State s = state_of(*gpu);
-  const float h2 = make_engine_config(scene).kernel.h2;
-  // Pairs within 1e-5 h^2 of the support radius may fall either way (the GPU may round the
-  // distance differently); every other pair must be decided exactly as brute force decides it.
-  std::size_t pairs = 0;
-  for (uint32_t i = 0; i < s.x.size(); ++i) {
-    std::vector<uint32_t> got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
-    std::sort(got.begin(), got.end());
-    ASSERT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end()) << "duplicate neighbour of " << s.id[i];
-    for (uint32_t j = 0; j < s.x.size(); ++j) {
-      if (j == i) continue;
-      const float d2 = length_squared(s.x[i] - s.x[j]);
-      const bool listed = std::binary_search(got.begin(), got.end(), j);
-      if (std::abs(d2 - h2) < 1e-5f * h2) continue;
-      ASSERT_EQ(listed, d2 < h2) << "particles " << s.id[i] << " and " << s.id[j] << ", distance^2 " << d2;
-      pairs += listed;
+  for (const char* lanes : {"1", "4", "16"}) {
+    const LanesForThisScope use(lanes);
+    SCOPED_TRACE(std::string("threads a particle: ") + lanes);
+    auto gpu = test::make_gpu(scene, st);
+    gpu->predict(0.0f);
+    ASSERT_FALSE(gpu->build_neighbourhoods().found);
+    std::vector<uint32_t> fo, fi, bo, bi;
+    gpu->download_neighbour_lists(fo, fi, bo, bi);
+    const State s = state_of(*gpu);
+    const float h2 = make_engine_config(scene).kernel.h2;
+    ASSERT_EQ(bo.size(), s.x.size() + 1);
+    for (uint32_t i = 0; i < s.x.size(); ++i) {
+      for (uint32_t k = bo[i] + 1; k < bo[i + 1]; ++k) ASSERT_LT(bi[k - 1], bi[k]) << "boundary row of " << s.id[i];
     }
+    // Pairs within 1e-5 h^2 of the support radius may fall either way (the GPU may round the
+    // distance differently); every other pair must be decided exactly as brute force decides it.
+    std::size_t pairs = 0;
+    for (uint32_t i = 0; i < s.x.size(); ++i) {
+      const std::vector<uint32_t> got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
+      for (std::size_t k = 1; k < got.size(); ++k)
+        ASSERT_LT(got[k - 1], got[k]) << "row of " << s.id[i] << " out of the walk's order at entry " << k;
+      for (uint32_t j = 0; j < s.x.size(); ++j) {
+        if (j == i) continue;
+        const float d2 = length_squared(s.x[i] - s.x[j]);
+        const bool listed = std::binary_search(got.begin(), got.end(), j);
+        if (std::abs(d2 - h2) < 1e-5f * h2) continue;
+        ASSERT_EQ(listed, d2 < h2) << "particles " << s.id[i] << " and " << s.id[j] << ", distance^2 " << d2;
+        pairs += listed;
+      }
+    }
+    EXPECT_GT(pairs, 10 * s.x.size());
   }
-  EXPECT_GT(pairs, 10 * s.x.size());
 }
 
 TEST(Cuda, DamBreakStaysWithinCompareToleranceOfTheReference) {

@@ -3,11 +3,12 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
-#   times 73k and 1M with 1-16 threads a particle, scale times 282k, 1M and 4M, scale10m
+#   times 73k and 1M with 1-16 threads a particle, grid the tall column's grid phase at 73.4k and
+#   1M with 1, 4 and 8, scale times 282k, 1M and 4M, scale10m
 #   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
 #   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
@@ -39,7 +40,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m)
+known=(build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -290,6 +291,19 @@ if has warm; then
   [ -z "${WARM_10M:-}" ] || { $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 \
     --set solver.warm_start=0.5 --set particle_radius=0.005 --csv "$OUT/warm0.5-10m.csv" >"$OUT/warm0.5-10m.log" 2>&1 &&
     note "$(bench_line warm0.5-10m "$OUT/warm0.5-10m.csv")"; }
+fi
+
+if has grid; then
+  # Issue 19's grid build: the count and fill walks take DFPBF_CUDA_LANES threads a particle
+  # (1 is the one-thread walk they had before); the grid column, tall column at 73.4k and 1M.
+  for r in 0.025 0.010638298; do
+    for l in 1 4 8; do
+      DFPBF_CUDA_LANES=$l $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 30 --warmup 5 \
+        --set particle_radius=$r --csv "$OUT/grid-lanes$l-r$r.csv" >"$OUT/grid-lanes$l-r$r.log" 2>&1 &&
+        note "$(bench_line grid-lanes$l-r$r "$OUT/grid-lanes$l-r$r.csv")" ||
+        note "grid lanes $l r=$r: FAILED ($(tail -2 "$OUT/grid-lanes$l-r$r.log" | tr '\n' ' '))"
+    done
+  done
 fi
 
 if has lanes; then

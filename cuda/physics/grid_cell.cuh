@@ -47,10 +47,10 @@ struct GridView {
   const uint32_t* cell_start;  // cell_count() + 1 entries
 };
 
-// Calls f(j) for every particle j of the grid with |x_j - p| < radius. The three cells of a
-// row along x are adjacent in key order, so each of the 9 rows is one contiguous range.
-template <class F>
-DFPBF_HD inline void for_each_point_near(GridView g, Vec3 p, float radius2, F&& f) {
+// Calls row(begin, end) for each of the 9 rows of 3 cells around p: the three cells of a row
+// along x are adjacent in key order, so each row is one contiguous range of the grid's points.
+template <class Row>
+DFPBF_HD inline void for_each_row_near(GridView g, Vec3 p, Row&& row) {
   const GridGeometry& geo = g.geometry;
   const int cx = geo.cell_coord(p.x, geo.origin.x);
   const int cy = geo.cell_coord(p.y, geo.origin.y);
@@ -62,13 +62,41 @@ DFPBF_HD inline void for_each_point_near(GridView g, Vec3 p, float radius2, F&& 
     if (iz < 0 || iz >= geo.nz) continue;
     for (int iy = cy - 1; iy <= cy + 1; ++iy) {
       if (iy < 0 || iy >= geo.ny) continue;
-      const uint32_t begin = g.cell_start[geo.key(x0, iy, iz)];
-      const uint32_t end = g.cell_start[geo.key(x1, iy, iz) + 1];
-      for (uint32_t j = begin; j < end; ++j) {
-        if (length_squared(p - g.x[j]) < radius2) f(j);
-      }
+      row(g.cell_start[geo.key(x0, iy, iz)], g.cell_start[geo.key(x1, iy, iz) + 1]);
     }
   }
+}
+
+// Calls f(j) for every particle j of the grid with |x_j - p| < radius.
+template <class F>
+DFPBF_HD inline void for_each_point_near(GridView g, Vec3 p, float radius2, F&& f) {
+  for_each_row_near(g, p, [&](uint32_t begin, uint32_t end) {
+    for (uint32_t j = begin; j < end; ++j) {
+      if (length_squared(p - g.x[j]) < radius2) f(j);
+    }
+  });
+}
+
+// The same walk shared by the lanes of a group (neighbour_lanes.cuh): a row's candidates go in
+// rounds of `stride`, lane l testing the l-th of each round, and f(j, k) gets each hit j (within
+// the radius and kept by keep(j)) with its number k among all hits in for_each_point_near's
+// order, so a row filled at k comes out the same for any number of lanes. Every lane of the
+// group must call it; each returns the number of hits.
+template <class Lanes, class Keep, class F>
+DFPBF_HD inline uint32_t for_each_point_near_numbered(GridView g, Vec3 p, float radius2, const Lanes& lanes,
+                                                      Keep&& keep, F&& f) {
+  uint32_t found = 0;
+  for_each_row_near(g, p, [&](uint32_t begin, uint32_t end) {
+    for (uint32_t round = begin; round < end; round += lanes.stride()) {
+      const uint32_t j = round + lanes.first();
+      const bool hit = j < end && length_squared(p - g.x[j]) < radius2 && keep(j);
+      uint32_t hits = 0;
+      const uint32_t below = lanes.hits_below(hit, &hits);
+      if (hit) f(j, found + below);
+      found += hits;
+    }
+  });
+  return found;
 }
 
 }  // namespace dfpbf

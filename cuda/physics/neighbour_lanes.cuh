@@ -19,6 +19,12 @@ struct SingleLane {
   DFPBF_HD uint32_t stride() const { return 1; }
   DFPBF_HD float sum(float x) const { return x; }
   DFPBF_HD Vec3 sum(Vec3 x) const { return x; }
+  // Ordered hits: how many lanes below this one hit (none), and the group's hits into *hits.
+  DFPBF_HD uint32_t hits_below(bool hit, uint32_t* hits) const {
+    *hits = hit ? 1u : 0u;
+    return 0;
+  }
+  DFPBF_HD bool group_writes(bool writes) const { return writes; }
 };
 
 // This lane's share of particle i's row.
