@@ -180,7 +180,7 @@ class CudaBackend final : public Backend {
       correct_positions(lambda_.data(), p.scorr, p.omega, solver_->gate(k));
       if (!chebyshev) return;
       solver_->advance_chebyshev(k, bound_.data(), config_.chebyshev_delay, config_.chebyshev_rho,
-                                 config_.chebyshev_restart);
+                                 config_.chebyshev_restart, config_.chebyshev_hold_error);
       launch_.each(n_, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(),
                                       solver_->chebyshev(), config_.clamp}, "chebyshev", solver_->gate(k));
     });

@@ -54,9 +54,9 @@ class DeviceSolver {
     DFPBF_CUDA_CHECK(cudaMemsetAsync(chebyshev_.data(), 0, sizeof(ChebyshevSchedule), stream_));
   }
   // `bounded`: the trust region's running count of shortened corrections, on the device.
-  void advance_chebyshev(int k, const uint32_t* bounded, int delay, float rho, bool restart) {
+  void advance_chebyshev(int k, const uint32_t* bounded, int delay, float rho, bool restart, float hold_error) {
     advance_chebyshev_kernel<<<1, 1, 0, stream_>>>(control_.data(), bounded, chebyshev_.data(), k, delay, rho,
-                                                   restart);
+                                                   restart, hold_error);
     DFPBF_CUDA_LAUNCHED("advance_chebyshev_kernel");
   }
   std::size_t bytes() const { return control_.bytes() + chebyshev_.bytes(); }

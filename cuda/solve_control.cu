@@ -25,9 +25,9 @@ __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD*
 }
 
 __global__ void advance_chebyshev_kernel(const SolveControl* c, const uint32_t* bounded, ChebyshevSchedule* s, int k,
-                                         int delay, float rho, bool restart) {
+                                         int delay, float rho, bool restart, float hold_error) {
   if (k > c->last) return;
-  chebyshev_advance(*s, c->error, *bounded, delay, rho, restart);
+  chebyshev_advance(*s, c->error, *bounded, delay, rho, restart, hold_error);
 }
 
 __global__ void reduce_partials_kernel(const SumMaxD* partial, int n, SumMaxD* total) {

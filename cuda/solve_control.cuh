@@ -40,6 +40,6 @@ __global__ void reduce_and_decide_kernel(const SumMaxD* partial, int n, SumMaxD*
 // Iteration k's Chebyshev weight (chebyshev_advance) from the error decide(k) left in c and the
 // trust region's running count *bounded, where the solve has not stopped before k.
 __global__ void advance_chebyshev_kernel(const SolveControl* c, const uint32_t* bounded, ChebyshevSchedule* s, int k,
-                                         int delay, float rho, bool restart);
+                                         int delay, float rho, bool restart, float hold_error);
 
 }  // namespace dfpbf

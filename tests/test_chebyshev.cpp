@@ -5,6 +5,7 @@
 // without a GPU).
 #include "cuda_test_support.h"
 #include "engine_test_support.h"
+#include "mechanical_energy.h"
 #include "random_scene.h"
 #include "reference/reference_solver.h"
 #include "scene_test_support.h"
@@ -107,6 +108,68 @@ TEST(Chebyshev, ScheduleRestartsWhereTheErrorGrowsOrTheTrustRegionBites) {
   EXPECT_EQ(plain.count, 10);
 }
 
+// The adaptive start (chebyshev_advance with hold_error > 0): where the delay is over, plain
+// iterations go on while the error is above hold_error or fell to under half the last one, at
+// most kChebyshevLongestHold of them; then Wang's weights from their start. Off, the same errors
+// start the weights after the delay.
+TEST(Chebyshev, AdaptiveStartHoldsTheWeightsWhileTheErrorIsFarOrFallsFast) {
+  const float rho = 0.95f;
+  const int delay = 2;
+  const double hold = 1e-3;
+  // Iterations 2-3 are above hold_error, 4 fell to 0.4x (held), 5 fell to 0.8x: the weights start.
+  const double errors[] = {8e-3, 5e-3, 3e-3, 1.5e-3, 6e-4, 4.8e-4, 4e-4};
+  const float first = 2.0f / (2.0f - rho * rho);
+  const float expected[] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, first, 4.0f / (4.0f - rho * rho * first)};
+  ChebyshevSchedule adaptive{}, fixed{};
+  float wang = 1.0f;
+  for (int k = 0; k < 7; ++k) {
+    EXPECT_FLOAT_EQ(chebyshev_advance(adaptive, errors[k], 0, delay, rho, true, hold), expected[k]) << "iteration " << k;
+    wang = chebyshev_weight(k, delay, rho, wang);
+    EXPECT_FLOAT_EQ(chebyshev_advance(fixed, errors[k], 0, delay, rho, true, 0.0), wang)
+        << "iteration " << k << " without the adaptive start";
+  }
+  EXPECT_EQ(adaptive.held, 3);
+  // An error that stays far: at most kChebyshevLongestHold plain iterations past the delay.
+  ChebyshevSchedule far{};
+  int plain = 0;
+  for (int k = 0; k < 20; ++k) plain += chebyshev_advance(far, 1.0, 0, delay, rho, true, hold) == 1.0f;
+  EXPECT_EQ(plain, delay + kChebyshevLongestHold);
+}
+
+// Blocks that overlap at the start (random scene 24: two blocks thrown into each other, 1.11 rho0
+// where they overlap): with a fixed delay of 2 the extrapolation of the first solve carried the
+// particles past the fix, and the first step gained 0.84 |g| s a particle; the adaptive start
+// holds the weights until the compression is gone. The engine follows the reference's own
+// adaptive start, and the run without it does gain (so the scene tests what it should).
+TEST(Chebyshev, OverlappingBlocksGainNoEnergyInTheirFirstSteps) {
+  Scene s = test::random_scene(24, test::RandomSceneLimits{});
+  ASSERT_NE(s.solver.method, "dfsph");
+  ASSERT_FALSE(s.wind.enabled);
+  s.solver.acceleration = "chebyshev";
+  SCOPED_TRACE(test::describe_random_scene(s));
+  const InitialState st = sample_scene(s);
+  const double unit = static_cast<double>(st.fluid_positions.size()) * glm::length(s.gravity) * s.lattice_spacing();
+  Scene fixed = s;
+  fixed.solver.chebyshev_adaptive_start = false;
+  Simulation sim(s, test::make_cpu_backend(s, st)), without(fixed, test::make_cpu_backend(fixed, st));
+  reference::ReferenceSolver ref(s, st);
+  const double e0 = test::mechanical_energy(sim.backend(), s);
+  double gain = -1e300, gain_without = -1e300;
+  for (int k = 0; k < 5; ++k) {
+    sim.step();
+    without.step();
+    ref.step();
+    gain = std::max(gain, (test::mechanical_energy(sim.backend(), s) - e0) / unit);
+    gain_without = std::max(gain_without, (test::mechanical_energy(without.backend(), s) - e0) / unit);
+    ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
+        << "step " << k + 1;
+  }
+  RecordProperty("gain", std::to_string(gain));
+  RecordProperty("gain_without", std::to_string(gain_without));
+  EXPECT_LT(gain, 0.02) << "|g| s a particle";
+  EXPECT_GT(gain_without, 0.1) << "without the adaptive start the scene no longer gains: it does not test it";
+}
+
 // Where the restart fires (a second block dropped into the first: the trust region shortens
 // corrections in step 1), the engine's and the reference's restarts agree: within 0.05 r for 8
 // steps. The same run without the restart takes other iterations, so the restart did act.
@@ -115,6 +178,9 @@ TEST(Chebyshev, RestartMatchesTheReferenceWhereTheTrustRegionBites) {
   s.fluid_blocks = {FluidBlock{Box{{0.0, 0.0, 0.0}, {0.5, 0.5, 0.6}}, {0.0, 0.0, 0.0}},
                     FluidBlock{Box{{0.2, 0.0, 0.3}, {0.6, 0.5, 0.9}}, {0.0, 0.0, -1.0}}};
   s.solver.max_correction = 0.05;
+  // The adaptive start holds the weights back through this drop's first steps, so the restart
+  // would have nothing to do; off, the restart is what acts.
+  s.solver.chebyshev_adaptive_start = false;
   const InitialState st = sample_scene(s);
   Simulation sim(s, test::make_cpu_backend(s, st));
   reference::ReferenceSolver ref(s, st);

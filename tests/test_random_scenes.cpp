@@ -14,6 +14,7 @@
 //                                     (=wang: without the restart)
 #include "engine/backend_factory.h"
 #include "engine/simulation.h"
+#include "mechanical_energy.h"
 #include "random_scene.h"
 
 #if defined(DFPBF_HAVE_CUDA)
@@ -45,20 +46,6 @@ long env_long(const char* name, long fallback) {
   return v && *v ? std::strtol(v, nullptr, 10) : fallback;
 }
 
-// Kinetic + potential energy per unit mass, summed over the fluid (potential from the box's
-// floor along gravity).
-double mechanical_energy(Backend& b, const Scene& s) {
-  std::vector<Vec3> x, v;
-  std::vector<uint32_t> id;
-  b.download(x, v, id);
-  double e = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const glm::dvec3 p(x[i].x, x[i].y, x[i].z), u(v[i].x, v[i].y, v[i].z);
-    e += 0.5 * glm::dot(u, u) - glm::dot(s.gravity, p - s.container.min);
-  }
-  return e;
-}
-
 struct Outcome {
   bool ok = true;
   std::string why;
@@ -74,7 +61,7 @@ Outcome run_scene(const Scene& scene, const std::string& backend, int steps) {
   Simulation sim(scene, std::move(choice.backend));
   const double unit = static_cast<double>(initial.fluid_positions.size()) * glm::length(scene.gravity) *
                       scene.lattice_spacing();
-  const double e0 = mechanical_energy(sim.backend(), scene);
+  const double e0 = test::mechanical_energy(sim.backend(), scene);
   for (int k = 0; k < steps; ++k) {
     StepReport r;
     try {
@@ -92,7 +79,7 @@ Outcome run_scene(const Scene& scene, const std::string& backend, int steps) {
       return out;
     }
     if (!scene.wind.enabled) {
-      const double gain = (mechanical_energy(sim.backend(), scene) - e0) / unit;
+      const double gain = (test::mechanical_energy(sim.backend(), scene) - e0) / unit;
       out.energy_gain = std::max(out.energy_gain, gain);
       if (gain > kEnergySlack) {
         out.ok = false;

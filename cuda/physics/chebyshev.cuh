@@ -30,10 +30,22 @@ struct ChebyshevSchedule {
   float weight;
   double best;
   uint32_t bounded_seen;
+  double last;  // the last iteration's mean error
+  int held;     // plain iterations the adaptive start added since the (re)start
 };
 
 // An error this many times the smallest since the (re)start restarts the weights.
 constexpr double kChebyshevRestartGrowth = 1.5;
+
+// The adaptive start: where the delay is over, the weights wait (plain iterations) while the
+// mean error is above hold_error (10 eta) or still fell to under half the last one, for at most
+// kChebyshevLongestHold iterations. The weights assume the slow linear regime of a Jacobi
+// iteration; a large compression being removed (blocks that overlap at the start, a drop) is not
+// it, and extrapolating that removal carried particles past it: 7 of 100 random scenes gained
+// energy in their first step with a fixed delay of 2, none with this rule, and the dam breaks
+// keep the fixed delay's iterations (bench/RESULTS.md, "Issue 19: Chebyshev's adaptive start").
+constexpr double kChebyshevFastFall = 0.5;
+constexpr int kChebyshevLongestHold = 6;
 
 // The weight of the next iteration, whose measurement (before its correction) gave mean error
 // `error` and after whose correction the trust region's running count is `bounded`. With
@@ -46,12 +58,22 @@ constexpr double kChebyshevRestartGrowth = 1.5;
 // second step; restarting at any rise of the error kept it stable but cost 50-100 % more
 // iterations at 73k-298k, and the growth test alone let it blow up at step 19 (the mean error
 // hides a local blow-up; the trust region sees it): bench/RESULTS.md, "Issue 19: Chebyshev".
+// hold_error > 0 turns the adaptive start on (above).
 DFPBF_HD inline float chebyshev_advance(ChebyshevSchedule& s, double error, uint32_t bounded, int delay, float rho,
-                                        bool restart) {
+                                        bool restart, double hold_error = 0.0) {
   const bool shortened = bounded != s.bounded_seen;
   s.bounded_seen = bounded;
   if (restart && s.count > 0 && (error > kChebyshevRestartGrowth * s.best || shortened)) s.count = 0;
+  if (s.count == 0) s.held = 0;
   if (s.count == 0 || error < s.best) s.best = error;
+  const double last = s.last;
+  s.last = error;
+  if (hold_error > 0.0 && s.count == delay && s.held < kChebyshevLongestHold &&
+      (error > hold_error || error < kChebyshevFastFall * last)) {
+    ++s.held;
+    s.weight = 1.0f;
+    return s.weight;
+  }
   s.weight = chebyshev_weight(s.count++, delay, rho, s.weight);
   return s.weight;
 }

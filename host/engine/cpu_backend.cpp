@@ -150,7 +150,7 @@ DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   correct_positions(lambda_.data(), p.scorr, p.omega);
   if (chebyshev) {
     chebyshev_advance(chebyshev_, error, bound_count_, config_.chebyshev_delay, config_.chebyshev_rho,
-                      config_.chebyshev_restart);
+                      config_.chebyshev_restart, config_.chebyshev_hold_error);
     parallel_for(n, ChebyshevPhase{xp_.data(), chebyshev_before_last_.data(), chebyshev_start_.data(), &chebyshev_,
                                    config_.clamp});
   }

@@ -180,8 +180,8 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   // above 1.5 times the smallest since then, or the trust region shortened one of its corrections.
   const bool chebyshev = sv.acceleration == "chebyshev";
   const double rho2 = sv.chebyshev_rho * sv.chebyshev_rho;
-  double weight = 1.0, best = 0.0;
-  int j = 0;
+  double weight = 1.0, best = 0.0, last = 0.0;
+  int j = 0, held = 0;
   std::vector<glm::dvec3> start, before_last;
   do {
     if (chebyshev) start = xp_;
@@ -189,11 +189,20 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
     err = density_iteration();
     if (chebyshev) {
       if (sv.chebyshev_restart && j > 0 && (err > 1.5 * best || bounded_corrections_ != bounded_before)) j = 0;
+      if (j == 0) held = 0;
       if (j == 0 || err < best) best = err;
-      weight = j < sv.chebyshev_delay ? 1.0 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
-      if (weight != 1.0) extrapolate(before_last, weight);
+      const double previous = last;
+      last = err;
+      // The adaptive start: plain iterations while the error is far from eta or still falls fast.
+      if (sv.chebyshev_adaptive_start && j == sv.chebyshev_delay && held < 6 &&
+          (err > 10.0 * sv.density_error || err < 0.5 * previous)) {
+        ++held;
+      } else {
+        weight = j < sv.chebyshev_delay ? 1.0 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
+        if (weight != 1.0) extrapolate(before_last, weight);
+        ++j;
+      }
       before_last = start;
-      ++j;
     }
     ++k;
     rmax = 0.0;  // rho_ holds this iteration's measurement (4.1)

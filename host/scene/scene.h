@@ -89,6 +89,7 @@ struct SolverSettings {
   double chebyshev_rho = 0.95;
   int chebyshev_delay = 2;
   bool chebyshev_restart = true;
+  bool chebyshev_adaptive_start = true;
 };
 
 struct TimeSettings {

@@ -280,6 +280,11 @@ Section<SolverSettings> solver_section() {
             "error grows to 1.5 times its smallest since the last start or the trust region shortens a correction "
             "(an adaptive restart, [physics.md](physics.md#chebyshev-acceleration)); false is Wang's sequence "
             "unbroken, which blew up the 1M tall dam break at its second step");
+  d.boolean("chebyshev_adaptive_start", &SolverSettings::chebyshev_adaptive_start,
+            "after `chebyshev_delay`, hold the weights back (plain iterations, at most 6 more) while the mean density "
+            "error is above 10 `density_error` or fell to under half the last one: a large compression being removed "
+            "is not what the weights assume ([physics.md](physics.md#chebyshev-acceleration)); false starts them "
+            "after the delay whatever the error");
   finish(s, SolverSettings{});
   return s;
 }
