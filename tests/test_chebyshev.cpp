@@ -123,7 +123,8 @@ TEST(Chebyshev, AdaptiveStartHoldsTheWeightsWhileTheErrorIsFarOrFallsFast) {
   ChebyshevSchedule adaptive{}, fixed{};
   float wang = 1.0f;
   for (int k = 0; k < 7; ++k) {
-    EXPECT_FLOAT_EQ(chebyshev_advance(adaptive, errors[k], 0, delay, rho, true, hold), expected[k]) << "iteration " << k;
+    EXPECT_FLOAT_EQ(chebyshev_advance(adaptive, errors[k], 0, delay, rho, true, hold), expected[k])
+        << "iteration " << k;
     wang = chebyshev_weight(k, delay, rho, wang);
     EXPECT_FLOAT_EQ(chebyshev_advance(fixed, errors[k], 0, delay, rho, true, 0.0), wang)
         << "iteration " << k << " without the adaptive start";

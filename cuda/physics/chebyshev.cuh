@@ -38,12 +38,13 @@ struct ChebyshevSchedule {
 constexpr double kChebyshevRestartGrowth = 1.5;
 
 // The adaptive start: where the delay is over, the weights wait (plain iterations) while the
-// mean error is above hold_error (10 eta) or still fell to under half the last one, for at most
+// mean error is above hold_error (kChebyshevHoldFactor eta) or still fell to under half the last one, for at most
 // kChebyshevLongestHold iterations. The weights assume the slow linear regime of a Jacobi
 // iteration; a large compression being removed (blocks that overlap at the start, a drop) is not
 // it, and extrapolating that removal carried particles past it: 7 of 100 random scenes gained
 // energy in their first step with a fixed delay of 2, none with this rule, and the dam breaks
 // keep the fixed delay's iterations (bench/RESULTS.md, "Issue 19: Chebyshev's adaptive start").
+constexpr double kChebyshevHoldFactor = 10.0;
 constexpr double kChebyshevFastFall = 0.5;
 constexpr int kChebyshevLongestHold = 6;
 

@@ -43,7 +43,7 @@ struct EngineConfig {
   float chebyshev_rho = 0.0f;
   int chebyshev_delay = 2;
   bool chebyshev_restart = true;  // restart where the error grows or the trust region bites (chebyshev_advance)
-  float chebyshev_hold_error = 0.0f;  // the adaptive start's error (10 eta), 0 off (chebyshev_advance)
+  float chebyshev_hold_error = 0.0f;  // the adaptive start's error (kChebyshevHoldFactor eta), 0 off
   // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
   // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
   bool collect_body_forces = false;

@@ -94,7 +94,8 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   const float h2 = config_.kernel.h2;
   fluid_offsets_.resize(n + 1);
   boundary_offsets_.resize(n + 1);
-  parallel_for_lanes(n + 1, CountNeighboursPhase{fluid, boundary, n, h2, fluid_offsets_.data(), boundary_offsets_.data()});
+  parallel_for_lanes(n + 1,
+                     CountNeighboursPhase{fluid, boundary, n, h2, fluid_offsets_.data(), boundary_offsets_.data()});
   for (auto* offsets : {&fluid_offsets_, &boundary_offsets_}) {
     uint32_t total = 0;
     for (uint32_t& o : *offsets) {
@@ -106,7 +107,7 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   fluid_indices_.resize(fluid_offsets_[n]);
   boundary_indices_.resize(boundary_offsets_[n]);
   parallel_for_lanes(n, FillNeighboursPhase{fluid, boundary, h2, fluid_offsets_.data(), fluid_indices_.data(),
-                                      boundary_offsets_.data(), boundary_indices_.data()});
+                                            boundary_offsets_.data(), boundary_indices_.data()});
   return ParticleFault{};
 }
 

@@ -1,5 +1,6 @@
 #include "engine/simulation.h"
 
+#include "cuda/physics/chebyshev.cuh"
 #include "engine/counting_sort_grid_cpu.h"
 #include "engine/lattice_volume.h"
 #include "engine/point_conversion.h"
@@ -42,8 +43,9 @@ EngineConfig make_engine_config(const Scene& scene) {
     c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);
     c.chebyshev_delay = scene.solver.chebyshev_delay;
     c.chebyshev_restart = scene.solver.chebyshev_restart;
-    c.chebyshev_hold_error =
-        scene.solver.chebyshev_adaptive_start ? static_cast<float>(10.0 * scene.solver.density_error) : 0.0f;
+    c.chebyshev_hold_error = scene.solver.chebyshev_adaptive_start
+                                 ? static_cast<float>(kChebyshevHoldFactor * scene.solver.density_error)
+                                 : 0.0f;
   }
   c.collect_body_forces = scene.has_dynamic_bodies();
   // 0.05 r: body_clamp.cuh says why.

@@ -198,7 +198,9 @@ void ReferenceSolver::solve_density(ReferenceStepReport& report) {
           (err > 10.0 * sv.density_error || err < 0.5 * previous)) {
         ++held;
       } else {
-        weight = j < sv.chebyshev_delay ? 1.0 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2) : 4.0 / (4.0 - rho2 * weight);
+        weight = j < sv.chebyshev_delay    ? 1.0
+                 : j == sv.chebyshev_delay ? 2.0 / (2.0 - rho2)
+                                           : 4.0 / (4.0 - rho2 * weight);
         if (weight != 1.0) extrapolate(before_last, weight);
         ++j;
       }
