@@ -67,6 +67,7 @@ add_library(dfpbf_reference STATIC
   host/reference/reference_kernels.cpp
   host/reference/reference_neighbours.cpp
   host/reference/reference_setup.cpp
+  host/reference/reference_coarse.cpp
   host/reference/reference_density.cpp
   host/reference/reference_velocity.cpp
   host/reference/reference_wind.cpp
@@ -79,6 +80,7 @@ target_link_libraries(dfpbf_reference PUBLIC dfpbf_scene)
 # and the step driver in host/engine/.
 add_library(dfpbf_engine STATIC
   host/engine/cpu_backend.cpp
+  host/engine/cpu_coarse_correction.cpp
   host/engine/cpu_diffuse.cpp
   host/engine/diffuse_params.cpp
   host/engine/counting_sort_grid_cpu.cpp

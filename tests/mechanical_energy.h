@@ -24,4 +24,15 @@ inline double mechanical_energy(Backend& b, const Scene& s) {
   return e;
 }
 
+// Kinetic energy per unit mass, summed over the fluid.
+inline double kinetic_energy(Backend& b) {
+  std::vector<Vec3> x, v;
+  std::vector<uint32_t> id;
+  b.download(x, v, id);
+  double e = 0.0;
+  for (const Vec3& u : v) e += 0.5 * (static_cast<double>(u.x) * u.x + static_cast<double>(u.y) * u.y +
+                                      static_cast<double>(u.z) * u.z);
+  return e;
+}
+
 }  // namespace dfpbf::test

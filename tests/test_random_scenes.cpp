@@ -133,6 +133,13 @@ TEST(RandomScenes, RunWithoutFailureOrEnergyGain) {
       scene.solver.acceleration = "chebyshev";
       scene.solver.chebyshev_restart = how == "1";
     }
+    // DFPBF_RANDOM_SCENES_COARSE=S: every position-based scene without dynamic bodies with the
+    // coarse correction (S > 1: with S sweeps).
+    if (const char* c = std::getenv("DFPBF_RANDOM_SCENES_COARSE");
+        c && scene.solver.method != "dfsph" && !scene.has_dynamic_bodies()) {
+      scene.solver.coarse_correction = true;
+      if (std::atoi(c) > 1) scene.solver.coarse_sweeps = std::atoi(c);
+    }
     const long n = static_cast<long>(test::sampled_fluid(scene));
     particles += n;
     fewest = fewest < 0 ? n : std::min(fewest, n);

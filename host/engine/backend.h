@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ struct EngineConfig {
   int chebyshev_delay = 2;
   bool chebyshev_restart = true;  // restart where the error grows or the trust region bites (chebyshev_advance)
   float chebyshev_hold_error = 0.0f;  // the adaptive start's error (kChebyshevHoldFactor eta), 0 off
+  // The coarse correction before the density solve (coarse_pressure.cuh): red-black projected SOR
+  // sweeps of its pressure problem (0: off) and their relaxation factor.
+  int coarse_sweeps = 0;
+  float coarse_omega = 1.8f;
   // Sum the solvers' multipliers as applied, so that take_body_impulses() can give the fluid's
   // impulse on each body (boundary_reaction.cuh). Off: no extra buffers and no extra work.
   bool collect_body_forces = false;
@@ -157,6 +162,12 @@ class Backend {
   // and, when theta > 0, apply their correction once (docs/physics.md, warm start). With
   // theta = 0 it only clears the sums, and the solver is the paper's.
   virtual void start_density_solve(float omega) = 0;
+  // Before step 4's iterations, where config.coarse_sweeps > 0: the coarse correction
+  // (coarse_pressure.cuh, docs/physics.md "The coarse correction"), one smooth move of every
+  // particle down the pressure of the cells' density error. Returns the move's scale (0: none).
+  virtual double coarse_density_correction() {
+    throw std::runtime_error("solver.coarse_correction runs on the CPU backend only so far; run with --backend cpu");
+  }
   // Step 4, one iteration (4.1-4.6), with the Chebyshev extrapolation where config.chebyshev_rho
   // is set (its weights count the iterations since start_density_solve()).
   virtual DensityIterationResult density_iteration(const DensityParams& p) = 0;

@@ -124,6 +124,15 @@ void CpuBackend::start_density_solve(float omega) {
   correct_positions(carried_.data(), TensileCorrection{0.0f, 1.0f, 0.0f}, omega);
 }
 
+double CpuBackend::coarse_density_correction() {
+  const float h = config_.grid.cell_size;
+  const CoarseGrid grid{config_.grid, fluid_grid_.cell_start().data(), boundary_.cell_start.data(),
+                        boundary_.body.data(), config_.container_min, config_.container_max, h * h * h / config_.fluid_volume};
+  const CoarseCorrectionInput in{grid, neighbourhood(), fluid_count(), config_.coarse_sweeps, config_.coarse_omega,
+                                 config_.clamp, config_.max_correction};
+  return coarse_.apply(in, xp_.data(), density_.data(), delta_.data(), bound_count_, bound_first_);
+}
+
 // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13).
 void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr, float omega) {
   const uint32_t n = fluid_count();

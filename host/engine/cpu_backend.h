@@ -8,6 +8,7 @@
 #include "engine/cpu_diffuse.h"
 #include "engine/backend.h"
 #include "engine/counting_sort_grid_cpu.h"
+#include "engine/cpu_coarse_correction.h"
 
 #include <chrono>
 
@@ -28,6 +29,7 @@ class CpuBackend final : public Backend {
   ParticleFault build_neighbourhoods() override;
   void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
+  double coarse_density_correction() override;
   DensityIterationResult density_iteration(const DensityParams& p) override;
   void clamp_to_bodies(float dt) override;
   void update_velocities(float dt) override;
@@ -114,6 +116,7 @@ class CpuBackend final : public Backend {
   // start of this one, and where the solve's weights stand.
   std::vector<Vec3> chebyshev_before_last_, chebyshev_start_;
   ChebyshevSchedule chebyshev_{};
+  CpuCoarseCorrection coarse_;
   // The body clamp's pushes of this sub-step and their bodies (forces collected only); emptied
   // when accumulate_body_impulses() has taken them.
   std::vector<Vec3> push_;

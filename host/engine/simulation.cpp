@@ -39,6 +39,10 @@ EngineConfig make_engine_config(const Scene& scene) {
   const double cap = scene.solver.warm_start_cap;
   c.warm_start_floor = cap > 0.0 ? static_cast<float>(-cap / c.lattice_d0) : -std::numeric_limits<float>::infinity();
   c.max_correction = static_cast<float>(scene.solver.max_correction * scene.particle_radius);
+  if (scene.solver.coarse_correction) {
+    c.coarse_sweeps = scene.solver.coarse_sweeps;
+    c.coarse_omega = static_cast<float>(scene.solver.coarse_omega);
+  }
   if (scene.solver.acceleration == "chebyshev") {
     c.chebyshev_rho = static_cast<float>(scene.solver.chebyshev_rho);
     c.chebyshev_delay = scene.solver.chebyshev_delay;

@@ -168,6 +168,7 @@ void ReferenceSolver::predict() {
 void ReferenceSolver::solve_density(ReferenceStepReport& report) {
   const SolverSettings& sv = scene_.solver;
   start_density_solve();
+  if (sv.coarse_correction) coarse_correction();
   // The second criterion (not in the paper, solver.max_density_error > 0): also go on while the
   // largest rho_i / rho0 - 1 of the iteration's measurement is above it.
   const double largest = sv.max_density_error > 0.0 ? sv.max_density_error : 1e300;

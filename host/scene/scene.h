@@ -90,6 +90,12 @@ struct SolverSettings {
   int chebyshev_delay = 2;
   bool chebyshev_restart = true;
   bool chebyshev_adaptive_start = true;
+  // The coarse correction before the density iterations (docs/physics.md, "The coarse
+  // correction"): a pressure problem on the neighbour grid's cells, solved by red-black
+  // projected SOR sweeps with this relaxation factor.
+  bool coarse_correction = false;
+  int coarse_sweeps = 20;
+  double coarse_omega = 1.8;
 };
 
 struct TimeSettings {

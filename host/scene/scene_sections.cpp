@@ -260,6 +260,18 @@ void check_bounds(Reader& rd, const Scene& scene) {
         break;
       }
   }
+  // The coarse move is no multiplier, so the forces on dynamic bodies would miss it.
+  if (scene.solver.coarse_correction) {
+    if (scene.solver.method == "dfsph")
+      rd.fail_text("solver.coarse_correction", "true corrects the position-based density solvers, and "
+                                               "solver.method is dfsph; use false with it");
+    for (const RigidBodySettings& b : scene.bodies)
+      if (b.dynamic) {
+        rd.fail_text("solver.coarse_correction", "true does not couple dynamic bodies (body '" + b.name +
+                                                     "' is dynamic); use false, or make the bodies static");
+        break;
+      }
+  }
   for (const SceneProblem& p : precision_problems(scene)) rd.fail_text(p.key, p.text);
   for (const SceneProblem& p : time_bound_problems(scene)) rd.fail_text(p.key, p.text);
   if (auto p = size_problem(scene, estimate_scene_size(scene), machine_size_limits())) rd.fail_text(p->key, p->text);

@@ -43,6 +43,7 @@ void predict_and_find_neighbours(SubstepContext& c) {
 void solve_density(SubstepContext& c, const SolverSettings& s, const DensityParams& p) {
   PhaseScope t(c.backend, Phase::density);
   c.backend.start_density_solve(p.omega);
+  if (s.coarse_correction) c.backend.coarse_density_correction();
   const StopRule rule{s.density_error, s.min_density_iterations, s.max_density_iterations,
                       s.max_density_error > 0.0 ? s.max_density_error : 1e300};
   const SolveResult d = c.backend.density_solve(p, rule);

@@ -1,0 +1,207 @@
+// The coarse correction of the density solve (docs/physics.md, "The coarse correction"): before
+// the Jacobi iterations, the density error summed over the cells of the neighbour grid is the
+// source of a pressure problem on that grid, solved as an obstacle problem (pressure >= 0, the
+// inequality of eq. 8 at the coarse level); every particle then moves down the interpolated
+// pressure gradient, scaled so that the cells' error falls most to first order. One smooth move
+// carries what relaxed Jacobi would carry one particle layer an iteration.
+#pragma once
+
+#include "cuda/core/host_device.cuh"
+#include "cuda/core/vec3.cuh"
+#include "cuda/physics/grid_cell.cuh"
+#include "cuda/physics/neighbour_lanes.cuh"
+#include "cuda/physics/neighbourhood.cuh"
+
+#include <cstdint>
+
+namespace dfpbf {
+
+enum : uint8_t { kAirCell = 0, kFluidCell = 1, kSolidCell = 2 };
+
+// Everything a per-cell function reads, passed by value.
+struct CoarseGrid {
+  GridGeometry geometry;
+  const uint32_t* fluid_start;     // the fluid grid's cell ranges (particles in cell order)
+  const uint32_t* boundary_start;  // the boundary grid's
+  const uint32_t* boundary_body;   // each boundary particle's body, 0 the container
+  Vec3 box_min, box_max;           // the container: cells whose centre lies outside are walls
+  float full;                      // fluid particles that fill a cell: H^3 / V
+};
+
+DFPBF_HD inline void cell_coords(const GridGeometry& g, uint32_t c, int& x, int& y, int& z) {
+  x = static_cast<int>(c % static_cast<uint32_t>(g.nx));
+  y = static_cast<int>((c / static_cast<uint32_t>(g.nx)) % static_cast<uint32_t>(g.ny));
+  z = static_cast<int>(c / (static_cast<uint32_t>(g.nx) * static_cast<uint32_t>(g.ny)));
+}
+
+// The face neighbour f (0..5: +x, -x, +y, -y, +z, -z) of cell (x, y, z), or false past the grid.
+DFPBF_HD inline bool face_cell(const GridGeometry& g, int x, int y, int z, int f, uint32_t& k) {
+  const int a = f >> 1, s = (f & 1) ? -1 : 1;
+  x += a == 0 ? s : 0;
+  y += a == 1 ? s : 0;
+  z += a == 2 ? s : 0;
+  if (!g.inside(x, y, z)) return false;
+  k = g.key(x, y, z);
+  return true;
+}
+
+// Fluid where fluid particles are; a wall where a rigid body's boundary particles are, or where
+// the cell reaches more than 1 % of a cell past a face of the container (the cells on or beyond
+// the container's walls); air elsewhere. The container's own particles are not counted: they lie
+// on its faces, and where a face is a cell face (the grid starts two cells before the container)
+// which cell holds them is a matter of rounding.
+DFPBF_HD inline uint8_t coarse_cell_type(const CoarseGrid& cg, uint32_t c) {
+  if (cg.fluid_start[c + 1] > cg.fluid_start[c]) return kFluidCell;
+  for (uint32_t b = cg.boundary_start[c]; b < cg.boundary_start[c + 1]; ++b)
+    if (cg.boundary_body[b] != 0) return kSolidCell;
+  int x, y, z;
+  cell_coords(cg.geometry, c, x, y, z);
+  const GridGeometry& g = cg.geometry;
+  const float h = g.cell_size, slack = 0.01f * h;
+  const Vec3 lo{g.origin.x + x * h, g.origin.y + y * h, g.origin.z + z * h};
+  const bool past = lo.x < cg.box_min.x - slack || lo.y < cg.box_min.y - slack || lo.z < cg.box_min.z - slack ||
+                    lo.x + h > cg.box_max.x + slack || lo.y + h > cg.box_max.y + slack ||
+                    lo.z + h > cg.box_max.z + slack;
+  return past ? kSolidCell : kAirCell;
+}
+
+// The cell's source: the sum of rho_i / rho0 - 1 over its particles, signed, so that the
+// lattice's particle-scale noise cancels within a cell (summed in cell order: the same bits on
+// every backend and thread count).
+DFPBF_HD inline float coarse_source(const CoarseGrid& cg, uint32_t c, const float* density_ratio) {
+  float s = 0.0f;
+  for (uint32_t i = cg.fluid_start[c]; i < cg.fluid_start[c + 1]; ++i) s += density_ratio[i] - 1.0f;
+  return s;
+}
+
+// Ghost fluid at the free surface: the distance from a fluid cell's centre to the surface, in
+// cells, from how full the cell is (a full cell's surface is at its face), at least 0.1.
+DFPBF_HD inline float surface_gap(const CoarseGrid& cg, uint32_t c) {
+  const float fill = fminf(static_cast<float>(cg.fluid_start[c + 1] - cg.fluid_start[c]) / cg.full, 1.0f);
+  return fmaxf(fill - 0.5f, 0.1f);
+}
+
+// The diagonal of the 7-point Laplacian at a fluid cell: 1 a fluid face, 1 / gap an air face
+// (pressure 0 at the surface), 0 a wall face (no flow through it); a small floor keeps a cell
+// walled in on every side solvable.
+DFPBF_HD inline float coarse_diagonal(const CoarseGrid& cg, const uint8_t* type, uint32_t c) {
+  int x, y, z;
+  cell_coords(cg.geometry, c, x, y, z);
+  float d = 1e-4f;
+  for (int f = 0; f < 6; ++f) {
+    uint32_t k;
+    if (!face_cell(cg.geometry, x, y, z, f, k)) continue;
+    if (type[k] == kFluidCell) d += 1.0f;
+    else if (type[k] == kAirCell) d += 1.0f / surface_gap(cg, c);
+  }
+  return d;
+}
+
+// One projected SOR update of fluid cell c (red-black: the cells of one colour read only the
+// other's): the obstacle problem A p >= b, p >= 0, (A p - b) p = 0.
+DFPBF_HD inline float coarse_relaxed_pressure(const CoarseGrid& cg, const uint8_t* type, const float* source,
+                                              const float* diagonal, const float* pressure, uint32_t c,
+                                              float omega) {
+  int x, y, z;
+  cell_coords(cg.geometry, c, x, y, z);
+  float s = source[c];
+  for (int f = 0; f < 6; ++f) {
+    uint32_t k;
+    if (face_cell(cg.geometry, x, y, z, f, k) && type[k] == kFluidCell) s += pressure[k];
+  }
+  return fmaxf(0.0f, (1.0f - omega) * pressure[c] + omega * s / diagonal[c]);
+}
+
+DFPBF_HD inline bool coarse_colour(const GridGeometry& g, uint32_t c, int colour) {
+  int x, y, z;
+  cell_coords(g, c, x, y, z);
+  return ((x + y + z) & 1) == colour;
+}
+
+// The value the interpolation reads at a cell's centre: the pressure in fluid; in air, the
+// pressure of its fluid faces carried linearly through 0 at the surface; in a wall, the fluid
+// face's pressure extrapolated along the face's direction, so that the fluid next to a wall is
+// pushed as hard as the fluid above it (the wall's reaction is in the cell's source).
+DFPBF_HD inline float coarse_ghost(const CoarseGrid& cg, const uint8_t* type, const float* pressure, uint32_t c) {
+  if (type[c] == kFluidCell) return pressure[c];
+  int x, y, z;
+  cell_coords(cg.geometry, c, x, y, z);
+  float s = 0.0f;
+  int m = 0;
+  for (int f = 0; f < 6; ++f) {
+    uint32_t k;
+    if (!face_cell(cg.geometry, x, y, z, f, k) || type[k] != kFluidCell) continue;
+    if (type[c] == kAirCell) {
+      s += pressure[k] * (1.0f - 1.0f / surface_gap(cg, k));
+    } else {
+      int kx, ky, kz;
+      cell_coords(cg.geometry, k, kx, ky, kz);
+      uint32_t beyond;
+      const float far = !face_cell(cg.geometry, kx, ky, kz, f, beyond) ? pressure[k]
+                        : type[beyond] == kFluidCell                   ? pressure[beyond]
+                        : type[beyond] == kAirCell                     ? 0.0f
+                                                                       : pressure[k];
+      s += 2.0f * pressure[k] - far;
+    }
+    ++m;
+  }
+  return m > 0 ? s / static_cast<float>(m) : 0.0f;
+}
+
+DFPBF_HD inline int held_to(int i, int n) { return i < 0 ? 0 : i >= n ? n - 1 : i; }
+
+// -grad p at p, from the trilinear interpolation of the cells' centre values (indices held to
+// the grid), per metre.
+DFPBF_HD inline Vec3 coarse_displacement(const GridGeometry& g, const float* ghost, Vec3 p) {
+  const float ux = (p.x - g.origin.x) * g.inv_cell_size - 0.5f, uy = (p.y - g.origin.y) * g.inv_cell_size - 0.5f,
+              uz = (p.z - g.origin.z) * g.inv_cell_size - 0.5f;
+  const int x0 = static_cast<int>(floorf(ux)), y0 = static_cast<int>(floorf(uy)), z0 = static_cast<int>(floorf(uz));
+  const float tx = ux - x0, ty = uy - y0, tz = uz - z0;
+  Vec3 grad{0.0f, 0.0f, 0.0f};
+  for (int corner = 0; corner < 8; ++corner) {
+    const int ox = corner & 1, oy = (corner >> 1) & 1, oz = (corner >> 2) & 1;
+    const int x = held_to(x0 + ox, g.nx), y = held_to(y0 + oy, g.ny), z = held_to(z0 + oz, g.nz);
+    const float v = ghost[g.key(x, y, z)];
+    const float wx = ox ? tx : 1.0f - tx, wy = oy ? ty : 1.0f - ty, wz = oz ? tz : 1.0f - tz;
+    grad.x += v * (ox ? 1.0f : -1.0f) * wy * wz;
+    grad.y += v * wx * (oy ? 1.0f : -1.0f) * wz;
+    grad.z += v * wx * wy * (oz ? 1.0f : -1.0f);
+  }
+  return -g.inv_cell_size * grad;
+}
+
+// The first-order change of rho_i / rho0 (eq. 5) when every fluid particle j moves by d_j and
+// the boundary stays.
+template <class Lanes = SingleLane>
+DFPBF_HD inline float linearised_density_change(uint32_t i, const Neighbourhood& nb, const Vec3* d,
+                                                const Lanes& lanes = Lanes{}) {
+  const Vec3 xi = nb.x[i], di = d[i];
+  float fluid = 0.0f;
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) {
+    const Vec3 xij = xi - nb.x[j];
+    fluid += dot(nb.kernel.grad(xij, length_squared(xij)), di - d[j]);
+  });
+  float boundary = 0.0f;
+  for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
+    const Vec3 xib = xi - nb.boundary_x[b];
+    boundary += nb.boundary_volume[b] * dot(nb.kernel.grad(xib, length_squared(xib)), di);
+  });
+  return nb.volume * lanes.sum(fluid) + lanes.sum(boundary);
+}
+
+// A compressed fluid cell's share of the step's least-squares fit: its source B_c and the sum of
+// its particles' first-order change dB_c give B_c dB_c and dB_c^2; the step is -sum/sum.
+struct CoarseFit {
+  float source_times_change;
+  float change_squared;
+};
+
+DFPBF_HD inline CoarseFit coarse_fit(const CoarseGrid& cg, const uint8_t* type, const float* source,
+                                     const float* change, uint32_t c) {
+  if (type[c] != kFluidCell || source[c] <= 0.0f) return CoarseFit{0.0f, 0.0f};
+  float dc = 0.0f;
+  for (uint32_t i = cg.fluid_start[c]; i < cg.fluid_start[c + 1]; ++i) dc += change[i];
+  return CoarseFit{source[c] * dc, dc * dc};
+}
+
+}  // namespace dfpbf

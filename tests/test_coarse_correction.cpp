@@ -1,0 +1,195 @@
+// The coarse correction of the density solve (solver.coarse_correction, coarse_pressure.cuh,
+// docs/physics.md "The coarse correction"): its pressure problem on a column of cells has the
+// hydrostatic answer, a tall column needs far fewer density iterations and still follows a run to
+// a hundred times smaller eta, the engine matches the independent reference on scenes nobody
+// tuned for, and the loader refuses it where it does not apply.
+#include "engine_test_support.h"
+#include "mechanical_energy.h"
+#include "random_scene.h"
+#include "reference/reference_solver.h"
+#include "scene_test_support.h"
+#include "whole_run_support.h"
+
+#include "cuda/phases/coarse_phases.cuh"
+#include "engine/parallel_for.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace dfpbf;
+
+namespace {
+
+// A column four times as tall as it is wide, collapsing into the other half of its box: about
+// 3k particles, 40 layers (the Chebyshev tests' column).
+Scene tall_column(bool coarse) {
+  Scene s = test::box_scene({1.0, 0.5, 2.4}, {0.0, 0.0, 0.0}, {0.5, 0.5, 2.0}, 0.025, "rdfpbf");
+  s.solver.viscosity = 1e-3;
+  s.solver.coarse_correction = coarse;
+  return s;
+}
+
+}  // namespace
+
+// One column of cells standing on a wall cell: 6 full fluid cells under 3 of air, a unit source
+// in the lowest fluid cell. Flux 1 through every face up to the surface, which lies at the top
+// fluid cell's face (p = 0 half a cell above its centre): p = 0.5 + (6 - k) in fluid cell k
+// (1..6), and the move -grad p the same (1 / H upwards) everywhere in the fluid, next to the wall
+// too.
+TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
+  GridGeometry g{};
+  g.origin = Vec3{0.0f, 0.0f, 0.0f};
+  g.cell_size = 0.1f;
+  g.inv_cell_size = 10.0f;
+  g.nx = g.ny = 1;
+  g.nz = 10;
+  const uint32_t cells = g.cell_count();
+  const int per_cell = 8;
+  std::vector<uint32_t> fluid_start(cells + 1, 0), boundary_start(cells + 1, 0);
+  for (uint32_t c = 0; c < cells; ++c) fluid_start[c + 1] = fluid_start[c] + (c >= 1 && c <= 6 ? per_cell : 0);
+  for (uint32_t c = 0; c < cells; ++c) boundary_start[c + 1] = boundary_start[c] + (c == 0 ? 4 : 0);
+  const std::vector<uint32_t> body(4, 1);  // a body's particles in the lowest cell
+  const CoarseGrid grid{g, fluid_start.data(), boundary_start.data(), body.data(), Vec3{-1.0f, -1.0f, -1.0f},
+                        Vec3{1.0f, 1.0f, 2.0f}, static_cast<float>(per_cell)};
+  // Densities: the lowest fluid cell's particles 1/8 compressed each, the rest at rest.
+  std::vector<float> density(fluid_start[cells], 1.0f);
+  for (uint32_t i = fluid_start[1]; i < fluid_start[2]; ++i) density[i] = 1.0f + 1.0f / per_cell;
+  std::vector<uint8_t> type(cells);
+  std::vector<float> source(cells), diagonal(cells), pressure(cells, 0.0f), ghost(cells);
+  parallel_for(cells, CoarseSourcePhase{grid, density.data(), type.data(), source.data(), pressure.data()});
+  EXPECT_EQ(type[0], kSolidCell);
+  EXPECT_EQ(type[3], kFluidCell);
+  EXPECT_EQ(type[8], kAirCell);
+  EXPECT_NEAR(source[1], 1.0f, 1e-6f);
+  parallel_for(cells, CoarseDiagonalPhase{grid, type.data(), diagonal.data()});
+  std::vector<uint32_t> colour_cells[2];
+  for (uint32_t c = 0; c < cells; ++c)
+    if (type[c] == kFluidCell) colour_cells[coarse_colour(g, c, 1) ? 1 : 0].push_back(c);
+  for (int sweep = 0; sweep < 400; ++sweep)
+    for (const auto& list : colour_cells)
+      parallel_for(static_cast<uint32_t>(list.size()), CoarseSweepPhase{grid, type.data(), source.data(),
+                                                                        diagonal.data(), pressure.data(), 1.5f,
+                                                                        list.data()});
+  for (uint32_t k = 1; k <= 6; ++k) EXPECT_NEAR(pressure[k], 0.5f + (6.0f - k), 0.01f) << "cell " << k;
+  parallel_for(cells, CoarseGhostPhase{grid, type.data(), pressure.data(), ghost.data()});
+  for (const float z : {0.11f, 0.15f, 0.2f, 0.35f, 0.5f, 0.64f}) {
+    const Vec3 d = coarse_displacement(g, ghost.data(), Vec3{0.05f, 0.05f, z});
+    EXPECT_NEAR(d.z, 10.0f, 0.02f) << "at z = " << z;
+    EXPECT_NEAR(d.x, 0.0f, 1e-4f);
+  }
+}
+
+// The column's density iterations with the coarse correction (steps 41-80) against the paper's
+// solver, and both against the paper's solver at eta / 100 after 40 steps. This column is five
+// cells wide, where the correction does least (the 73.4k tall column, 50 cells long, takes 4.8
+// iterations against 10.6). Measured at commit time: 41.6 plain, 26.0 with the correction;
+// position gaps to the tight run 1.2 and 4.7 mm rms (0.05 and 0.19 r); kinetic energy 0.12 % under
+// and 0.26 % over the tight run's.
+TEST(CoarseCorrection, TallColumnNeedsFewerIterationsAndFollowsATightSolve) {
+  Scene tight = tall_column(false);
+  tight.solver.density_error = 1e-6;
+  tight.solver.max_density_iterations = 3000;
+  const InitialState st = sample_scene(tight);
+  Simulation plain(tall_column(false), test::make_cpu_backend(tall_column(false), st));
+  Simulation coarse(tall_column(true), test::make_cpu_backend(tall_column(true), st));
+  Simulation exact(tight, test::make_cpu_backend(tight, st));
+  double plain_iterations = 0.0, coarse_iterations = 0.0, largest = 0.0;
+  for (int k = 0; k < 80; ++k) {
+    if (k == 40) {
+      const auto rms_gap = [&](Simulation& s) {
+        const auto x = test::positions_by_id(s.backend()), y = test::positions_by_id(exact.backend());
+        double sum = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) sum += glm::dot(x[i] - y[i], x[i] - y[i]);
+        return std::sqrt(sum / static_cast<double>(x.size()));
+      };
+      const double gap_plain = rms_gap(plain), gap_coarse = rms_gap(coarse);
+      const double ke = test::kinetic_energy(exact.backend()), ke_coarse = test::kinetic_energy(coarse.backend());
+      RecordProperty("gap_plain_m", std::to_string(gap_plain));
+      RecordProperty("gap_coarse_m", std::to_string(gap_coarse));
+      RecordProperty("kinetic_energy_ratio", std::to_string(ke_coarse / ke));
+      EXPECT_LT(gap_coarse, 0.3 * tight.particle_radius) << "plain: " << gap_plain << " m";
+      EXPECT_NEAR(ke_coarse / ke, 1.0, 0.01);
+    }
+    const StepReport a = plain.step(), b = coarse.step();
+    EXPECT_FALSE(b.density_capped) << "step " << b.step;
+    if (k < 40) {
+      exact.step();
+      continue;
+    }
+    plain_iterations += a.density_iterations / 40.0;
+    coarse_iterations += b.density_iterations / 40.0;
+    largest = std::max(largest, b.density_max);
+  }
+  RecordProperty("plain_iterations", std::to_string(plain_iterations));
+  RecordProperty("coarse_iterations", std::to_string(coarse_iterations));
+  EXPECT_LT(coarse_iterations, 0.75 * plain_iterations) << "plain " << plain_iterations << ", coarse "
+                                                       << coarse_iterations;
+  EXPECT_LT(largest, 1.01);
+}
+
+// The engine (float) against the reference (double, its own grid, sweeps, interpolation and fit)
+// on random boxes, blocks and throws: within dfpbf compare's 0.05 r for 12 steps.
+TEST(CoarseCorrection, MatchesTheReferenceOnRandomScenes) {
+  int ran = 0;
+  for (unsigned seed = 11; seed <= 16; ++seed) {
+    Scene s = test::random_scene(seed, test::RandomSceneLimits{100, 800, 0.03, 0.05});
+    if (s.solver.method == "dfsph" || s.has_dynamic_bodies()) continue;
+    s.solver.coarse_correction = true;
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + test::describe_random_scene(s));
+    const InitialState st = sample_scene(s);
+    Simulation sim(s, test::make_cpu_backend(s, st));
+    reference::ReferenceSolver ref(s, st);
+    for (int k = 0; k < 12; ++k) {
+      sim.step();
+      ref.step();
+      ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
+          << "step " << k + 1;
+    }
+    ++ran;
+  }
+  EXPECT_GE(ran, 3);
+}
+
+// The tall column against the reference for 20 steps, where the correction moves every particle
+// of 40 layers each step.
+TEST(CoarseCorrection, TallColumnMatchesTheReference) {
+  Scene s = tall_column(true);
+  s.particle_radius = 0.04;
+  const InitialState st = sample_scene(s);
+  Simulation sim(s, test::make_cpu_backend(s, st));
+  reference::ReferenceSolver ref(s, st);
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    ref.step();
+    ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
+        << "step " << k + 1;
+  }
+}
+
+// Where it does not apply, or a value is out of range, the loader says so, naming the file and
+// the key; on the CUDA backend the first step says it runs on the CPU backend only.
+TEST(CoarseCorrection, RefusedWithDfsphDynamicBodiesAndOutOfRangeValues) {
+  nlohmann::json j = test::scene_file::base();
+  j["solver"]["coarse_correction"] = true;
+  j["solver"]["method"] = "dfsph";
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.coarse_correction", "dfsph"});
+  j["solver"]["method"] = "rdfpbf";
+  j["bodies"] = nlohmann::json::array({{{"name", "crate"},
+                                        {"mesh", test::shipped_mesh("box.obj")},
+                                        {"position", {0.75, 0.75, 0.75}},
+                                        {"scale", 0.2},
+                                        {"dynamic", true},
+                                        {"density", 500}}});
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.coarse_correction", "crate", "dynamic"});
+  j["bodies"][0]["dynamic"] = false;
+  j["bodies"][0].erase("density");
+  EXPECT_NO_THROW(test::scene_file::parse(j));
+  j.erase("bodies");
+  j["solver"]["coarse_omega"] = 2.0;
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.coarse_omega", "(0, 2)"});
+  j["solver"]["coarse_omega"] = 1.8;
+  j["solver"]["coarse_sweeps"] = 0;
+  test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.coarse_sweeps"});
+}
