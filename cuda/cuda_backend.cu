@@ -9,6 +9,7 @@
 #include "cuda/bare_neighbour_timing.cuh"
 #include "cuda/body_impulse_sum.cuh"
 #include "cuda/body_surfaces_device.cuh"
+#include "cuda/coarse_correction_device.cuh"
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/device_buffer.cuh"
 #include "cuda/core/device_transfer.cuh"
@@ -187,6 +188,10 @@ class CudaBackend final : public Backend {
     return SolveResult{r.iterations, r.error, r.max};
   }
 
+  double coarse_density_correction() override {
+    return coarse_.apply(config_, {grid_.cell_start(), boundary_cell_start_.data(), bbody_.data()}, neighbourhood(),
+                         n_, launch_, stream_, {xp_.data(), density_.data(), delta_.data(), bound_.data()});
+  }
   void update_velocities(float dt) override {
     launch_.each(n_, VelocityUpdatePhase{x_.data(), xp_.data(), v_.data(), 1.0f / dt}, "velocity_update");
   }
@@ -201,9 +206,7 @@ class CudaBackend final : public Backend {
     launch_.each(n_, WindPhase{v_.data(), xp_.data(), density_.data(), wind}, "wind");
   }
 
-  double velocity_iteration(float dt, float omega) override {
-    return velocity_solve(dt, omega, one_iteration()).error;
-  }
+  double velocity_iteration(float dt, float omega) override { return velocity_solve(dt, omega, one_iteration()).error; }
 
   SolveResult velocity_solve(float dt, float omega, const StopRule& rule) override {
     if (n_ == 0) return SolveResult{1, 0.0, 1.0};
@@ -334,10 +337,7 @@ class CudaBackend final : public Backend {
 
   // CUDA-GL sharing (cuda/render_attributes.cu): x and v after the last step, as download() has them.
   bool write_render_attributes(void* device_float4, std::size_t capacity) override {
-    if (capacity < n_)
-      throw std::runtime_error("render attributes: " + std::to_string(capacity) + " slots for " + std::to_string(n_));
-    launch_render_attributes(x_.data(), v_.data(), n_, static_cast<float4*>(device_float4), stream_);
-    DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    write_render_attributes_now(x_.data(), v_.data(), n_, device_float4, capacity, stream_);
     return true;
   }
 
@@ -412,11 +412,10 @@ class CudaBackend final : public Backend {
   }
 
   Neighbourhood neighbourhood() {
-    return Neighbourhood{xp_.data(),   NeighbourList{fluid_offsets_.data(), fluid_indices_.data()},
-                         bx_.data(),   bvol_.data(),
-                         boundary_moving_ ? bv_.data() : nullptr,
-                         NeighbourList{boundary_offsets_.data(), boundary_indices_.data()},
-                         config_.fluid_volume, config_.kernel};
+    return Neighbourhood{xp_.data(), NeighbourList{fluid_offsets_.data(), fluid_indices_.data()}, bx_.data(),
+                         bvol_.data(), boundary_moving_ ? bv_.data() : nullptr,
+                         NeighbourList{boundary_offsets_.data(), boundary_indices_.data()}, config_.fluid_volume,
+                         config_.kernel};
   }
 
   EngineConfig config_;
@@ -440,6 +439,7 @@ class CudaBackend final : public Backend {
   DfsphDevice dfsph_;                                     // DFSPH's solvers and warm-start sums
   DiffuseDevice diffuse_;                                 // the water style's spray, foam and bubbles
   DeviceBuffer<Vec3> chebyshev_start_, chebyshev_before_last_;  // Chebyshev acceleration (cpu_backend.h)
+  CoarseCorrectionGpu coarse_;                                  // the coarse correction (solver.coarse_correction)
   // The boundary (backend.h, BoundarySet).
   DeviceBuffer<Vec3> bx_, bv_;
   DeviceBuffer<float> bvol_;

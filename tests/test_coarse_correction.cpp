@@ -2,7 +2,9 @@
 // docs/physics.md "The coarse correction"): its pressure problem on a column of cells has the
 // hydrostatic answer, a tall column needs far fewer density iterations and still follows a run to
 // a hundred times smaller eta, the engine matches the independent reference on scenes nobody
-// tuned for, and the loader refuses it where it does not apply.
+// tuned for, the loader refuses it where it does not apply, and the CUDA backend agrees with the
+// CPU backend (skipped without a GPU).
+#include "cuda_test_support.h"
 #include "engine_test_support.h"
 #include "mechanical_energy.h"
 #include "random_scene.h"
@@ -192,4 +194,16 @@ TEST(CoarseCorrection, RefusedWithDfsphDynamicBodiesAndOutOfRangeValues) {
   j["solver"]["coarse_omega"] = 1.8;
   j["solver"]["coarse_sweeps"] = 0;
   test::scene_file::expect_json_error(j, {"scenes/x.json", "solver.coarse_sweeps"});
+}
+
+// The same moves on both backends (fixed iteration counts: a stop decision at float rounding would
+// otherwise change the runs), and the move itself: within 0.05 r for 12 steps of the column.
+TEST(CudaCoarse, MatchesTheCpuBackend) {
+  REQUIRE_GPU();
+  Scene s = tall_column(true);
+  s.solver.min_density_iterations = s.solver.max_density_iterations = 6;
+  const InitialState st = sample_scene(s);
+  Simulation gpu(s, test::make_gpu(s, st));
+  Simulation cpu(s, test::make_cpu_backend(s, st));
+  test::expect_runs_agree(gpu, cpu, 12, 0.05 * s.particle_radius);
 }

@@ -3,7 +3,7 @@
 # (GPU tests on), compare the GPU engine with the reference, run compute-sanitizer, and time
 # the Table 2 dam breaks and scaled ones, and check and time the renderer. Prints a summary
 # table last; logs go to $OUT.
-#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev
+#   tools/gpu-check.sh [STAGE ...]   stages: build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m coarse
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
@@ -28,7 +28,8 @@
 #   issue 19's table: the tall benchmark column at 73.4k-4M particles, plain and accelerated
 #   (Chebyshev, with the warm start, and after five plain iterations: solver_args); paper1m the
 #   same solvers on the paper's (corrected) dam break and Figure 9's wind block at 1.0M
-#   particles; REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
+#   particles; coarse the coarse correction on the chebyshev stage's columns (solver_args);
+#   REPRODUCE_PARTS=table1,table2 limits the reproduce stage to those parts)
 # Needs: .deps/debs/*.deb and .gl/*.deb, carried (tools/fetch-gpu-deps.sh fetches them where the
 # registry is reachable): run(carry=[".deps", ".gl"]).
 set -uo pipefail
@@ -40,7 +41,7 @@ stages=("$@")
 in_list() { local x=$1 s; shift; for s in "$@"; do [ "$s" = "$x" ] && return 0; done; return 1; }
 has() { in_list "$1" "${stages[@]}"; }
 # A misspelt stage would otherwise do nothing and still print a summary, so refuse it.
-known=(build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m)
+known=(build test gputest video compare sanitize bench lanes grid warm scale1m scale scale10m wind1m render random tables stress wind1m15s tall10m bodies reproduce chebyshev paper1m coarse)
 for s in "${stages[@]}"; do
   if ! in_list "$s" "${known[@]}"; then
     echo "gpu-check: unknown stage '$s' (stages: ${known[*]})" >&2
@@ -154,6 +155,7 @@ solver_args() {
   case $1 in
     warm) extra=(--set solver.acceleration=chebyshev --set solver.warm_start=0.5) ;;
     delay5) extra=(--set solver.acceleration=chebyshev --set solver.chebyshev_delay=5) ;;
+    coarse) extra=(--set solver.coarse_correction=true) ;;
     *) extra=(--set solver.acceleration=$1) ;;
   esac
 }
@@ -221,6 +223,18 @@ if has chebyshev; then
         note "$(bench_line tall-$a-r$r "$OUT/bench-cuda-tall-$a-r$r.csv")" ||
         note "tall $a r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-tall-$a-r$r.log" | tr '\n' ' '))"
     done
+  done
+fi
+
+if has coarse; then
+  # Issue 19: the coarse correction (docs/physics.md) on the chebyshev stage's columns, 73.4k to
+  # 4M (steps 11-60); the chebyshev stage's plain and Chebyshev rows are the comparison.
+  for r in 0.025 0.0161290323 0.010638298 0.0067567568; do
+    solver_args coarse
+    $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 50 --warmup 10 --set particle_radius=$r \
+      "${extra[@]}" --csv "$OUT/bench-cuda-tall-coarse-r$r.csv" >"$OUT/bench-cuda-tall-coarse-r$r.log" 2>&1 &&
+      note "$(bench_line tall-coarse-r$r "$OUT/bench-cuda-tall-coarse-r$r.csv")" ||
+      note "tall coarse r=$r: FAILED ($(tail -2 "$OUT/bench-cuda-tall-coarse-r$r.log" | tr '\n' ' '))"
   done
 fi
 

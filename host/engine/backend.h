@@ -166,7 +166,7 @@ class Backend {
   // (coarse_pressure.cuh, docs/physics.md "The coarse correction"), one smooth move of every
   // particle down the pressure of the cells' density error. Returns the move's scale (0: none).
   virtual double coarse_density_correction() {
-    throw std::runtime_error("solver.coarse_correction runs on the CPU backend only so far; run with --backend cpu");
+    throw std::runtime_error("solver.coarse_correction: the " + name() + " backend has no coarse correction");
   }
   // Step 4, one iteration (4.1-4.6), with the Chebyshev extrapolation where config.chebyshev_rho
   // is set (its weights count the iterations since start_density_solve()).

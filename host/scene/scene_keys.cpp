@@ -289,7 +289,7 @@ Section<SolverSettings> solver_section() {
             "before the density iterations, move every particle once down the pressure of a problem on the "
             "neighbour grid's cells whose source is the cells' density error ([physics.md](physics.md#the-coarse-"
             "correction)): relaxed Jacobi carries a correction one particle layer an iteration, this carries it "
-            "across the fluid at once. The position-based methods without dynamic bodies, on the CPU backend");
+            "across the fluid at once. The position-based methods without dynamic bodies");
   const Rule sor{"a number in (0, 2)", [](double x) { return x > 0.0 && x < 2.0; }};
   d.integer("coarse_sweeps", &SolverSettings::coarse_sweeps, 1, 100000, "an integer in [1, 100000]",
             "red-black projected SOR sweeps of the coarse correction's pressure problem, from the last step's "
