@@ -134,23 +134,8 @@ TEST(CoarseCorrection, TallColumnNeedsFewerIterationsAndFollowsATightSolve) {
 // The engine (float) against the reference (double, its own grid, sweeps, interpolation and fit)
 // on random boxes, blocks and throws: within dfpbf compare's 0.05 r for 12 steps.
 TEST(CoarseCorrection, MatchesTheReferenceOnRandomScenes) {
-  int ran = 0;
-  for (unsigned seed = 11; seed <= 16; ++seed) {
-    Scene s = test::random_scene(seed, test::RandomSceneLimits{100, 800, 0.03, 0.05});
-    if (s.solver.method == "dfsph" || s.has_dynamic_bodies()) continue;
-    s.solver.coarse_correction = true;
-    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + test::describe_random_scene(s));
-    const InitialState st = sample_scene(s);
-    Simulation sim(s, test::make_cpu_backend(s, st));
-    reference::ReferenceSolver ref(s, st);
-    for (int k = 0; k < 12; ++k) {
-      sim.step();
-      ref.step();
-      ASSERT_LE(test::largest_gap(test::positions_by_id(sim.backend()), ref.positions()), 0.05 * s.particle_radius)
-          << "step " << k + 1;
-    }
-    ++ran;
-  }
+  const int ran =
+      test::expect_random_scenes_follow_reference([](Scene& s) { s.solver.coarse_correction = true; }, 11, 16, 12);
   EXPECT_GE(ran, 3);
 }
 

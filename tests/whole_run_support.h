@@ -3,10 +3,12 @@
 #pragma once
 
 #include "engine_test_support.h"
+#include "random_scene.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -92,6 +94,32 @@ inline void expect_runs_agree(Simulation& a, Simulation& b, int steps, double to
     ASSERT_LE(largest_gap(positions_by_id(a.backend()), positions_by_id(b.backend())), tolerance)
         << "step " << k + 1;
   }
+}
+
+// The engine (float) against the reference (double) on random boxes, blocks and throws of seeds
+// first..last, each position-based scene without dynamic bodies set up by `configure`: within
+// dfpbf compare's 0.05 r for `steps` steps. Returns how many scenes ran.
+inline int expect_random_scenes_follow_reference(const std::function<void(Scene&)>& configure, unsigned first,
+                                                 unsigned last, int steps) {
+  int ran = 0;
+  for (unsigned seed = first; seed <= last; ++seed) {
+    Scene s = random_scene(seed, RandomSceneLimits{100, 800, 0.03, 0.05});
+    if (s.solver.method == "dfsph" || s.has_dynamic_bodies()) continue;
+    configure(s);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + describe_random_scene(s));
+    const InitialState st = sample_scene(s);
+    Simulation sim(s, make_cpu_backend(s, st));
+    reference::ReferenceSolver ref(s, st);
+    for (int k = 0; k < steps; ++k) {
+      sim.step();
+      ref.step();
+      const double gap = largest_gap(positions_by_id(sim.backend()), ref.positions());
+      EXPECT_LE(gap, 0.05 * s.particle_radius) << "step " << k + 1;
+      if (gap > 0.05 * s.particle_radius) break;
+    }
+    ++ran;
+  }
+  return ran;
 }
 
 }  // namespace dfpbf::test

@@ -231,6 +231,22 @@ void refuse_unknown_keys(Reader& rd, const json& root) {
   if (!unknown.empty()) throw_all(unknown);
 }
 
+// A solver option of the position-based methods that does not couple dynamic bodies: refused,
+// at `key`, with dfsph and with any dynamic body. `does` says what the value does ("true
+// corrects"), `value` names it, `off` is the value to use instead.
+void refuse_with_dfsph_or_dynamic_bodies(Reader& rd, const Scene& scene, const std::string& key,
+                                         const std::string& does, const std::string& value, const std::string& off) {
+  if (scene.solver.method == "dfsph")
+    rd.fail_text(key, does + " the position-based density solvers, and solver.method is dfsph; use " + off +
+                          " with it");
+  for (const RigidBodySettings& b : scene.bodies)
+    if (b.dynamic) {
+      rd.fail_text(key, value + " does not couple dynamic bodies (body '" + b.name + "' is dynamic); use " + off +
+                            ", or make the bodies static");
+      break;
+    }
+}
+
 // Bounds of the scene as a whole, once every value is valid, so that run, compare and bench all
 // refuse before anything is sampled or allocated: lengths the engine's floats can hold
 // (scene/precision_bounds.h), a time step and a step count that can end (scene/time_bounds.h),
@@ -247,31 +263,13 @@ void check_bounds(Reader& rd, const Scene& scene) {
                                       std::to_string(scene.bodies.size()) + " in 'bodies'; run it with one of " +
                                       others + ", or without the bodies");
   }
-  // Chebyshev extrapolation moves particles past what the multipliers applied, which the forces on
-  // dynamic bodies are summed from, and DFSPH has solvers of its own.
-  if (scene.solver.acceleration == "chebyshev") {
-    if (scene.solver.method == "dfsph")
-      rd.fail_text("solver.acceleration", "\"chebyshev\" accelerates the position-based density solvers, and "
-                                          "solver.method is dfsph; use \"none\" with it");
-    for (const RigidBodySettings& b : scene.bodies)
-      if (b.dynamic) {
-        rd.fail_text("solver.acceleration", "\"chebyshev\" does not couple dynamic bodies (body '" + b.name +
-                                                "' is dynamic); use \"none\", or make the bodies static");
-        break;
-      }
-  }
-  // The coarse move is no multiplier, so the forces on dynamic bodies would miss it.
-  if (scene.solver.coarse_correction) {
-    if (scene.solver.method == "dfsph")
-      rd.fail_text("solver.coarse_correction", "true corrects the position-based density solvers, and "
-                                               "solver.method is dfsph; use false with it");
-    for (const RigidBodySettings& b : scene.bodies)
-      if (b.dynamic) {
-        rd.fail_text("solver.coarse_correction", "true does not couple dynamic bodies (body '" + b.name +
-                                                     "' is dynamic); use false, or make the bodies static");
-        break;
-      }
-  }
+  // Chebyshev extrapolation and the coarse correction move particles past what the multipliers
+  // applied, which the forces on dynamic bodies are summed from, and DFSPH has solvers of its own.
+  if (scene.solver.acceleration == "chebyshev")
+    refuse_with_dfsph_or_dynamic_bodies(rd, scene, "solver.acceleration", "\"chebyshev\" accelerates", "\"chebyshev\"",
+                                        "\"none\"");
+  if (scene.solver.coarse_correction)
+    refuse_with_dfsph_or_dynamic_bodies(rd, scene, "solver.coarse_correction", "true corrects", "true", "false");
   for (const SceneProblem& p : precision_problems(scene)) rd.fail_text(p.key, p.text);
   for (const SceneProblem& p : time_bound_problems(scene)) rd.fail_text(p.key, p.text);
   if (auto p = size_problem(scene, estimate_scene_size(scene), machine_size_limits())) rd.fail_text(p->key, p->text);
