@@ -35,21 +35,23 @@ CoarseCorrectionGpu::~CoarseCorrectionGpu() {
 double CoarseCorrectionGpu::apply(const EngineConfig& config, CoarseCellRanges cells_of, const Neighbourhood& nb,
                                   uint32_t n, const ParticleLauncher& launch, cudaStream_t stream, CoarseTargets out) {
   const float h = config.grid.cell_size;
-  const CoarseGrid grid{config.grid,          cells_of.fluid_start, cells_of.boundary_start, cells_of.boundary_body,
-                        config.container_min, config.container_max, h * h * h / config.fluid_volume};
+  CoarseGrid grid{config.grid,          cells_of.fluid_start, cells_of.boundary_start, cells_of.boundary_body,
+                  config.container_min, config.container_max, h * h * h / config.fluid_volume};
   const uint32_t cells = config.grid.cell_count();
   if (!host_) DFPBF_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), 2 * sizeof(SumMaxD)));
   type_.resize(cells);
-  for (auto* a : {&source_, &diagonal_, &ghost_, &fit_a_, &fit_b_}) a->resize(cells);
+  for (auto* a : {&fill_, &source_, &diagonal_, &ghost_, &fit_a_, &fit_b_}) a->resize(cells);
   if (pressure_.size() != cells) {
     pressure_.resize(cells);
     DFPBF_CUDA_CHECK(cudaMemsetAsync(pressure_.data(), 0, cells * sizeof(float), stream));
   }
   change_.resize(n);
+  grid.x = out.xp;
+  grid.fill = fill_.data();  // after the resize: the buffer may have moved
   partial_.resize(particle_blocks(cells));
   total_.resize(2);
   launch.each_lanes(n, DensityRatioPhase{nb, out.density}, "coarse_density");
-  launch.each(cells, CoarseSourcePhase{grid, out.density, type_.data(), source_.data(), pressure_.data()},
+  launch.each(cells, CoarseSourcePhase{grid, out.density, fill_.data(), type_.data(), source_.data(), pressure_.data()},
               "coarse_source");
   launch.each(cells, CoarseDiagonalPhase{grid, type_.data(), diagonal_.data()}, "coarse_diagonal");
   const CoarseSweepPhase sweep{grid,          type_.data(), source_.data(), diagonal_.data(), pressure_.data(),
@@ -80,7 +82,7 @@ double CoarseCorrectionGpu::apply(const EngineConfig& config, CoarseCellRanges c
 }
 
 std::size_t CoarseCorrectionGpu::bytes() const {
-  return type_.bytes() + source_.bytes() + diagonal_.bytes() + pressure_.bytes() + ghost_.bytes() + change_.bytes() +
+  return type_.bytes() + fill_.bytes() + source_.bytes() + diagonal_.bytes() + pressure_.bytes() + ghost_.bytes() + change_.bytes() +
          fit_a_.bytes() + fit_b_.bytes() + partial_.bytes() + total_.bytes();
 }
 

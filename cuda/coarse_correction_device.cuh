@@ -45,7 +45,7 @@ class CoarseCorrectionGpu {
 
  private:
   DeviceBuffer<uint8_t> type_;
-  DeviceBuffer<float> source_, diagonal_, pressure_, ghost_, change_, fit_a_, fit_b_;
+  DeviceBuffer<float> fill_, source_, diagonal_, pressure_, ghost_, change_, fit_a_, fit_b_;
   DeviceBuffer<SumMaxD> partial_, total_;
   SumMaxD* host_ = nullptr;  // pinned: the fit's two sums
 };

@@ -35,11 +35,13 @@ Scene tall_column(bool coarse) {
 
 }  // namespace
 
-// One column of cells standing on a wall cell: 6 full fluid cells under 3 of air, a unit source
-// in the lowest fluid cell. Flux 1 through every face up to the surface, which lies at the top
-// fluid cell's face (p = 0 half a cell above its centre): p = 0.5 + (6 - k) in fluid cell k
-// (1..6), and the move -grad p the same (1 / H upwards) everywhere in the fluid, next to the wall
-// too.
+// One column of cells standing on a wall cell: fluid from z = 0.1 to 0.7 (cells 1-6, 8 particles
+// a cell, evenly spaced on the column's axis) under air, the particles between z = 0.1 and 0.2
+// compressed by 1/8. By their trilinear shares cell 1 holds 3/4 of that source and cell 2 1/8
+// (the wall's 1/8 is the wall's); the cells at the ends are 7/8 full, the air cell above 1/8, so
+// the surface lies sqrt(2/8) = 1/2 a cell above cell 6's centre. The flux through a face is the
+// source below it: p_6 = F / 2 (F = 7/8), p_k = p_k+1 + F_k, and the move -grad p is F_1 / H next
+// to the wall (the wall's value extrapolated) and F / H from cell 2's centre to the surface.
 TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
   GridGeometry g{};
   g.origin = Vec3{0.0f, 0.0f, 0.0f};
@@ -52,19 +54,29 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
   std::vector<uint32_t> fluid_start(cells + 1, 0), boundary_start(cells + 1, 0);
   for (uint32_t c = 0; c < cells; ++c) fluid_start[c + 1] = fluid_start[c] + (c >= 1 && c <= 6 ? per_cell : 0);
   for (uint32_t c = 0; c < cells; ++c) boundary_start[c + 1] = boundary_start[c] + (c == 0 ? 4 : 0);
+  std::vector<Vec3> x(fluid_start[cells]);
+  for (uint32_t i = 0; i < x.size(); ++i) x[i] = Vec3{0.05f, 0.05f, 0.1f + (static_cast<float>(i) + 0.5f) * 0.1f / per_cell};
   const std::vector<uint32_t> body(4, 1);  // a body's particles in the lowest cell
-  const CoarseGrid grid{g, fluid_start.data(), boundary_start.data(), body.data(), Vec3{-1.0f, -1.0f, -1.0f},
-                        Vec3{1.0f, 1.0f, 2.0f}, static_cast<float>(per_cell)};
-  // Densities: the lowest fluid cell's particles 1/8 compressed each, the rest at rest.
+  std::vector<float> fill(cells);
+  CoarseGrid grid{g, fluid_start.data(), boundary_start.data(), body.data(), Vec3{-1.0f, -1.0f, -1.0f},
+                  Vec3{1.0f, 1.0f, 2.0f}, static_cast<float>(per_cell)};
+  grid.x = x.data();
+  grid.fill = fill.data();
   std::vector<float> density(fluid_start[cells], 1.0f);
   for (uint32_t i = fluid_start[1]; i < fluid_start[2]; ++i) density[i] = 1.0f + 1.0f / per_cell;
   std::vector<uint8_t> type(cells);
   std::vector<float> source(cells), diagonal(cells), pressure(cells, 0.0f), ghost(cells);
-  parallel_for(cells, CoarseSourcePhase{grid, density.data(), type.data(), source.data(), pressure.data()});
+  parallel_for(cells, CoarseSourcePhase{grid, density.data(), fill.data(), type.data(), source.data(), pressure.data()});
   EXPECT_EQ(type[0], kSolidCell);
-  EXPECT_EQ(type[3], kFluidCell);
-  EXPECT_EQ(type[8], kAirCell);
-  EXPECT_NEAR(source[1], 1.0f, 1e-6f);
+  EXPECT_EQ(type[1], kFluidCell);
+  EXPECT_EQ(type[6], kFluidCell);
+  EXPECT_EQ(type[7], kAirCell);
+  EXPECT_NEAR(fill[3], 1.0f, 1e-5f);
+  EXPECT_NEAR(fill[6], 0.875f, 1e-5f);
+  EXPECT_NEAR(fill[7], 0.125f, 1e-5f);
+  EXPECT_NEAR(source[1], 0.75f, 1e-5f);
+  EXPECT_NEAR(source[2], 0.125f, 1e-5f);
+  EXPECT_NEAR(source[3], 0.0f, 1e-6f);
   parallel_for(cells, CoarseDiagonalPhase{grid, type.data(), diagonal.data()});
   std::vector<uint32_t> colour_cells[2];
   for (uint32_t c = 0; c < cells; ++c)
@@ -74,11 +86,15 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
       parallel_for(static_cast<uint32_t>(list.size()), CoarseSweepPhase{grid, type.data(), source.data(),
                                                                         diagonal.data(), pressure.data(), 1.5f,
                                                                         list.data()});
-  for (uint32_t k = 1; k <= 6; ++k) EXPECT_NEAR(pressure[k], 0.5f + (6.0f - k), 0.01f) << "cell " << k;
+  const float f1 = 0.75f, f = 0.875f;
+  for (uint32_t k = 1; k <= 6; ++k) {
+    const float expected = 0.5f * f + (6.0f - k) * f - (k == 1 ? f - f1 : 0.0f);
+    EXPECT_NEAR(pressure[k], expected, 0.01f) << "cell " << k;
+  }
   parallel_for(cells, CoarseGhostPhase{grid, type.data(), pressure.data(), ghost.data()});
-  for (const float z : {0.11f, 0.15f, 0.2f, 0.35f, 0.5f, 0.64f}) {
+  for (const float z : {0.11f, 0.14f, 0.2f, 0.3f, 0.5f, 0.64f, 0.69f}) {
     const Vec3 d = coarse_displacement(g, ghost.data(), Vec3{0.05f, 0.05f, z});
-    EXPECT_NEAR(d.z, 10.0f, 0.02f) << "at z = " << z;
+    EXPECT_NEAR(d.z, (z < 0.25f ? f1 : f) * 10.0f, 0.02f) << "at z = " << z;
     EXPECT_NEAR(d.x, 0.0f, 1e-4f);
   }
 }

@@ -1,5 +1,5 @@
 // The coarse correction's phases (coarse_pressure.cuh), in the order a backend runs them: the
-// particles' densities; per cell its type and source, then its diagonal; the red-black sweeps;
+// particles' densities; per cell its fill, type and source, then its diagonal; the red-black sweeps;
 // the cells' centre values; per particle its move and its first-order density change; the fit
 // (summed over cells in a fixed order by the backend); the move, as ApplyCorrectionPhase.
 #pragma once
@@ -23,16 +23,20 @@ struct DensityRatioPhase {
   }
 };
 
-// Per cell. The pressure starts from the last step's in fluid cells (the grid does not move, and
-// the pressure changes little from step to step), 0 elsewhere.
+// Per cell: its fill, type and source (grid.x must be set; grid.fill is what this phase writes,
+// which the later phases read). The pressure starts from the last step's in fluid cells (the
+// grid does not move, and the pressure changes little from step to step), 0 elsewhere.
 struct CoarseSourcePhase {
   CoarseGrid grid;
   const float* density;
+  float* fill;
   uint8_t* type;
   float* source;
   float* pressure;
   DFPBF_HD void operator()(uint32_t c) const {
-    type[c] = coarse_cell_type(grid, c);
+    const float f = coarse_fill(grid, c);
+    fill[c] = f;
+    type[c] = coarse_cell_type(grid, c, f);
     source[c] = type[c] == kFluidCell ? coarse_source(grid, c, density) : 0.0f;
     if (type[c] != kFluidCell) pressure[c] = 0.0f;
   }

@@ -24,8 +24,10 @@ struct CoarseGrid {
   const uint32_t* fluid_start;     // the fluid grid's cell ranges (particles in cell order)
   const uint32_t* boundary_start;  // the boundary grid's
   const uint32_t* boundary_body;   // each boundary particle's body, 0 the container
-  Vec3 box_min, box_max;           // the container: cells whose centre lies outside are walls
+  Vec3 box_min, box_max;           // the container: cells that reach past a face are walls
   float full;                      // fluid particles that fill a cell: H^3 / V
+  const Vec3* x = nullptr;         // the fluid particles' x*, in cell order
+  const float* fill = nullptr;     // each cell's fill (coarse_fill), once the source phase wrote it
 };
 
 DFPBF_HD inline void cell_coords(const GridGeometry& g, uint32_t c, int& x, int& y, int& z) {
@@ -45,40 +47,104 @@ DFPBF_HD inline bool face_cell(const GridGeometry& g, int x, int y, int z, int f
   return true;
 }
 
-// Fluid where fluid particles are; a wall where a rigid body's boundary particles are, or where
-// the cell reaches more than 1 % of a cell past a face of the container (the cells on or beyond
-// the container's walls); air elsewhere. The container's own particles are not counted: they lie
-// on its faces, and where a face is a cell face (the grid starts two cells before the container)
-// which cell holds them is a matter of rounding.
-DFPBF_HD inline uint8_t coarse_cell_type(const CoarseGrid& cg, uint32_t c) {
-  if (cg.fluid_start[c + 1] > cg.fluid_start[c]) return kFluidCell;
-  for (uint32_t b = cg.boundary_start[c]; b < cg.boundary_start[c + 1]; ++b)
-    if (cg.boundary_body[b] != 0) return kSolidCell;
+// Particle i's share of cell (x, y, z): the trilinear (cloud-in-cell) weight of its x* about the
+// cell's centre, nonzero within one cell of it on every axis. Shares, unlike membership, change
+// continuously as a particle moves, so rounding (float against double, one order of operations
+// against another) moves the cells' sums by as little as it moves the particles.
+DFPBF_HD inline float cic_weight(const GridGeometry& g, int x, int y, int z, Vec3 p) {
+  const float wx = 1.0f - fabsf((p.x - g.origin.x) * g.inv_cell_size - (static_cast<float>(x) + 0.5f));
+  const float wy = 1.0f - fabsf((p.y - g.origin.y) * g.inv_cell_size - (static_cast<float>(y) + 0.5f));
+  const float wz = 1.0f - fabsf((p.z - g.origin.z) * g.inv_cell_size - (static_cast<float>(z) + 0.5f));
+  return fmaxf(wx, 0.0f) * fmaxf(wy, 0.0f) * fmaxf(wz, 0.0f);
+}
+
+// The sum over fluid particles of share * value(i) at cell c, gathered from the 27 cells around
+// it in key order, each cell's particles in their order: the same bits on every backend and for
+// any number of threads. A particle has moved less than a cell since the sort, so the 27 cells
+// hold every particle with a share.
+template <class Value>
+DFPBF_HD inline float cic_gather(const CoarseGrid& cg, uint32_t c, Value value) {
+  const GridGeometry& g = cg.geometry;
+  int x, y, z;
+  cell_coords(g, c, x, y, z);
+  float s = 0.0f;
+  for (int Z = z - 1; Z <= z + 1; ++Z)
+    for (int Y = y - 1; Y <= y + 1; ++Y)
+      for (int X = x - 1; X <= x + 1; ++X) {
+        if (!g.inside(X, Y, Z)) continue;
+        const uint32_t k = g.key(X, Y, Z);
+        for (uint32_t i = cg.fluid_start[k]; i < cg.fluid_start[k + 1]; ++i) {
+          const float w = cic_weight(g, x, y, z, cg.x[i]);
+          if (w > 0.0f) s += w * value(i);
+        }
+      }
+  return s;
+}
+
+// The part of a share's tent (1 - |t|, t in cells from the centre) below t.
+DFPBF_HD inline float tent_below(float t) {
+  t = fminf(fmaxf(t, -1.0f), 1.0f);
+  return t <= 0.0f ? 0.5f * (1.0f + t) * (1.0f + t) : 1.0f - 0.5f * (1.0f - t) * (1.0f - t);
+}
+
+// The part of cell c's shares that can hold fluid: its tent's weight inside the container.
+DFPBF_HD inline float coarse_accessible(const CoarseGrid& cg, uint32_t c) {
+  const GridGeometry& g = cg.geometry;
+  int x, y, z;
+  cell_coords(g, c, x, y, z);
+  const float centre[3] = {g.origin.x + (x + 0.5f) * g.cell_size, g.origin.y + (y + 0.5f) * g.cell_size,
+                           g.origin.z + (z + 0.5f) * g.cell_size};
+  const float lo[3] = {cg.box_min.x, cg.box_min.y, cg.box_min.z}, hi[3] = {cg.box_max.x, cg.box_max.y, cg.box_max.z};
+  float a = 1.0f;
+  for (int k = 0; k < 3; ++k)
+    a *= tent_below((hi[k] - centre[k]) * g.inv_cell_size) - tent_below((lo[k] - centre[k]) * g.inv_cell_size);
+  return a;
+}
+
+// How full cell c is, 1 inside the fluid: its particles' shares over those of a full cell, of the
+// part of the cell inside the container (so that a cell a wall cuts, full of water, counts as
+// full). With shares a cell is half full exactly when the free surface passes its centre.
+DFPBF_HD inline float coarse_fill(const CoarseGrid& cg, uint32_t c) {
+  const float a = coarse_accessible(cg, c);
+  return a > 0.0f ? cic_gather(cg, c, [](uint32_t) { return 1.0f; }) / (cg.full * a) : 0.0f;
+}
+
+// Fluid where the cell's centre lies in the fluid (fill >= 1/2, the ghost-fluid reading of a
+// cell) and the cell overlaps the container by more than 1 % of a cell; else a wall where a rigid
+// body's boundary particles are, or where the cell reaches more than 1 % of a cell past a face of
+// the container (the cells on or beyond the container's walls); air elsewhere. The container's own
+// particles are not counted: they lie on its faces, and where a face is a cell face (the grid
+// starts two cells before the container) which cell holds them is a matter of rounding.
+DFPBF_HD inline uint8_t coarse_cell_type(const CoarseGrid& cg, uint32_t c, float fill) {
   int x, y, z;
   cell_coords(cg.geometry, c, x, y, z);
   const GridGeometry& g = cg.geometry;
   const float h = g.cell_size, slack = 0.01f * h;
   const Vec3 lo{g.origin.x + x * h, g.origin.y + y * h, g.origin.z + z * h};
+  const bool outside = lo.x + h < cg.box_min.x + slack || lo.y + h < cg.box_min.y + slack ||
+                       lo.z + h < cg.box_min.z + slack || lo.x > cg.box_max.x - slack ||
+                       lo.y > cg.box_max.y - slack || lo.z > cg.box_max.z - slack;
+  if (fill >= 0.5f && !outside) return kFluidCell;
+  for (uint32_t b = cg.boundary_start[c]; b < cg.boundary_start[c + 1]; ++b)
+    if (cg.boundary_body[b] != 0) return kSolidCell;
   const bool past = lo.x < cg.box_min.x - slack || lo.y < cg.box_min.y - slack || lo.z < cg.box_min.z - slack ||
                     lo.x + h > cg.box_max.x + slack || lo.y + h > cg.box_max.y + slack ||
                     lo.z + h > cg.box_max.z + slack;
   return past ? kSolidCell : kAirCell;
 }
 
-// The cell's source: the sum of rho_i / rho0 - 1 over its particles, signed, so that the
-// lattice's particle-scale noise cancels within a cell (summed in cell order: the same bits on
-// every backend and thread count).
+// The cell's source: the share-weighted sum of rho_i / rho0 - 1, signed, so that the lattice's
+// particle-scale noise cancels within a cell.
 DFPBF_HD inline float coarse_source(const CoarseGrid& cg, uint32_t c, const float* density_ratio) {
-  float s = 0.0f;
-  for (uint32_t i = cg.fluid_start[c]; i < cg.fluid_start[c + 1]; ++i) s += density_ratio[i] - 1.0f;
-  return s;
+  return cic_gather(cg, c, [density_ratio](uint32_t i) { return density_ratio[i] - 1.0f; });
 }
 
-// Ghost fluid at the free surface: the distance from a fluid cell's centre to the surface, in
-// cells, from how full the cell is (a full cell's surface is at its face), at least 0.1.
-DFPBF_HD inline float surface_gap(const CoarseGrid& cg, uint32_t c) {
-  const float fill = fminf(static_cast<float>(cg.fluid_start[c + 1] - cg.fluid_start[c]) / cg.full, 1.0f);
-  return fmaxf(fill - 0.5f, 0.1f);
+// Ghost fluid at the free surface: the distance, in cells, from the centre of a fluid cell to
+// the surface on its way to the air cell a, from a's fill. Beside a flat surface at distance d
+// past a's centre a holds (1 - d)^2 / 2, so the surface lies sqrt(2 fill_a) cells from the fluid
+// cell's centre: 1 as a fills to a half and turns fluid (with p = 0 there: no jump), at least 0.1.
+DFPBF_HD inline float surface_gap(const CoarseGrid& cg, uint32_t a) {
+  return fminf(fmaxf(sqrtf(2.0f * fmaxf(cg.fill[a], 0.0f)), 0.1f), 1.0f);
 }
 
 // The diagonal of the 7-point Laplacian at a fluid cell: 1 a fluid face, 1 / gap an air face
@@ -92,7 +158,7 @@ DFPBF_HD inline float coarse_diagonal(const CoarseGrid& cg, const uint8_t* type,
     uint32_t k;
     if (!face_cell(cg.geometry, x, y, z, f, k)) continue;
     if (type[k] == kFluidCell) d += 1.0f;
-    else if (type[k] == kAirCell) d += 1.0f / surface_gap(cg, c);
+    else if (type[k] == kAirCell) d += 1.0f / surface_gap(cg, k);
   }
   return d;
 }
@@ -132,7 +198,7 @@ DFPBF_HD inline float coarse_ghost(const CoarseGrid& cg, const uint8_t* type, co
     uint32_t k;
     if (!face_cell(cg.geometry, x, y, z, f, k) || type[k] != kFluidCell) continue;
     if (type[c] == kAirCell) {
-      s += pressure[k] * (1.0f - 1.0f / surface_gap(cg, k));
+      s += pressure[k] * (1.0f - 1.0f / surface_gap(cg, c));
     } else {
       int kx, ky, kz;
       cell_coords(cg.geometry, k, kx, ky, kz);
@@ -189,8 +255,8 @@ DFPBF_HD inline float linearised_density_change(uint32_t i, const Neighbourhood&
   return nb.volume * lanes.sum(fluid) + lanes.sum(boundary);
 }
 
-// A compressed fluid cell's share of the step's least-squares fit: its source B_c and the sum of
-// its particles' first-order change dB_c give B_c dB_c and dB_c^2; the step is -sum/sum.
+// A compressed fluid cell's share of the step's least-squares fit: its source B_c and the
+// share-weighted sum of its particles' first-order change dB_c give B_c dB_c and dB_c^2; the step is -sum/sum.
 struct CoarseFit {
   float source_times_change;
   float change_squared;
@@ -199,8 +265,7 @@ struct CoarseFit {
 DFPBF_HD inline CoarseFit coarse_fit(const CoarseGrid& cg, const uint8_t* type, const float* source,
                                      const float* change, uint32_t c) {
   if (type[c] != kFluidCell || source[c] <= 0.0f) return CoarseFit{0.0f, 0.0f};
-  float dc = 0.0f;
-  for (uint32_t i = cg.fluid_start[c]; i < cg.fluid_start[c + 1]; ++i) dc += change[i];
+  const float dc = cic_gather(cg, c, [change](uint32_t i) { return change[i]; });
   return CoarseFit{source[c] * dc, dc * dc};
 }
 

@@ -11,27 +11,30 @@ double CpuCoarseCorrection::apply(const CoarseCorrectionInput& in, Vec3* xp, flo
                                   uint32_t& bound_count, uint32_t& bound_first) {
   const uint32_t n = in.n;
   const uint32_t cells = in.grid.geometry.cell_count();
-  for (auto* a : {&source_, &diagonal_, &ghost_, &fit_a_, &fit_b_}) a->resize(cells);
+  for (auto* a : {&fill_, &source_, &diagonal_, &ghost_, &fit_a_, &fit_b_}) a->resize(cells);
   if (pressure_.size() != cells) pressure_.assign(cells, 0.0f);
   type_.resize(cells);
   change_.resize(n);
   parallel_for_lanes(n, DensityRatioPhase{in.nb, density});
-  parallel_for(cells, CoarseSourcePhase{in.grid, density, type_.data(), source_.data(), pressure_.data()});
-  parallel_for(cells, CoarseDiagonalPhase{in.grid, type_.data(), diagonal_.data()});
+  CoarseGrid grid = in.grid;
+  grid.x = xp;
+  grid.fill = fill_.data();
+  parallel_for(cells, CoarseSourcePhase{grid, density, fill_.data(), type_.data(), source_.data(), pressure_.data()});
+  parallel_for(cells, CoarseDiagonalPhase{grid, type_.data(), diagonal_.data()});
   for (int colour = 0; colour < 2; ++colour) {
     colour_cells_[colour].clear();
     for (uint32_t c = 0; c < cells; ++c)
-      if (type_[c] == kFluidCell && coarse_colour(in.grid.geometry, c, colour)) colour_cells_[colour].push_back(c);
+      if (type_[c] == kFluidCell && coarse_colour(grid.geometry, c, colour)) colour_cells_[colour].push_back(c);
   }
   for (int sweep = 0; sweep < in.sweeps; ++sweep)
     for (const std::vector<uint32_t>& list : colour_cells_)
-      parallel_for(static_cast<uint32_t>(list.size()), CoarseSweepPhase{in.grid, type_.data(), source_.data(),
+      parallel_for(static_cast<uint32_t>(list.size()), CoarseSweepPhase{grid, type_.data(), source_.data(),
                                                                         diagonal_.data(), pressure_.data(), in.omega,
                                                                         list.data()});
-  parallel_for(cells, CoarseGhostPhase{in.grid, type_.data(), pressure_.data(), ghost_.data()});
-  parallel_for(n, CoarseDisplacementPhase{in.grid.geometry, ghost_.data(), xp, delta});
+  parallel_for(cells, CoarseGhostPhase{grid, type_.data(), pressure_.data(), ghost_.data()});
+  parallel_for(n, CoarseDisplacementPhase{grid.geometry, ghost_.data(), xp, delta});
   parallel_for_lanes(n, DensityChangePhase{in.nb, delta, change_.data()});
-  parallel_for(cells, CoarseFitPhase{in.grid, type_.data(), source_.data(), change_.data(), fit_a_.data(),
+  parallel_for(cells, CoarseFitPhase{grid, type_.data(), source_.data(), change_.data(), fit_a_.data(),
                                      fit_b_.data()});
   const double num = ordered_sum_max(cells, [&](std::size_t c) { return SumMax{fit_a_[c], 0.0}; }).sum;
   const double den = ordered_sum_max(cells, [&](std::size_t c) { return SumMax{fit_b_[c], 0.0}; }).sum;

@@ -31,7 +31,7 @@ class CpuCoarseCorrection {
 
  private:
   std::vector<uint8_t> type_;
-  std::vector<float> source_, diagonal_, ghost_, change_, fit_a_, fit_b_;
+  std::vector<float> fill_, source_, diagonal_, ghost_, change_, fit_a_, fit_b_;
   std::vector<float> pressure_;  // kept from step to step: the next solve starts from it
   std::vector<uint32_t> colour_cells_[2];  // the fluid cells of each colour, in key order
 };

@@ -1,7 +1,7 @@
 // The reference's coarse correction (docs/physics.md, "The coarse correction"), written from the
 // description in double precision, apart from the engine's coarse_pressure.cuh: the cells are
 // the engine's solver grid (cells of h (1 + 1e-4), two of margin around the container), each
-// fluid particle in the cell where the step's neighbour search found it.
+// fluid particle spread over the eight cells around it by its trilinear (cloud-in-cell) shares.
 #include "reference/reference_solver.h"
 
 #include <glm/glm.hpp>
@@ -46,10 +46,8 @@ const long kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1
 // The cells of one step's problem: counts, sources, types, pressure.
 struct Problem {
   Grid g;
-  std::vector<long> fluid;
-  std::vector<double> source, p;
+  std::vector<double> fill, source, p;  // fill: the shares over a full cell's count
   std::vector<int> type;
-  double full = 1.0;  // fluid particles that fill a cell: H^3 / V
 
   template <class F>
   void each_face(long c, F&& f) const {
@@ -59,26 +57,44 @@ struct Problem {
       if (g.inside(X, Y, Z)) f(k, g.key(X, Y, Z));
     }
   }
-  // The surface lies (fill - 1/2) cells past a fluid cell's centre, at least 0.1 of one.
-  double gap(long c) const { return std::max(std::min(fluid[c] / full, 1.0) - 0.5, 0.1); }
+  // From a fluid cell's centre towards the air cell a, the surface lies sqrt(2 fill_a) cells away
+  // (a flat surface d cells past a's centre leaves a (1 - d)^2 / 2 full), held to [0.1, 1].
+  double gap(long a) const { return std::clamp(std::sqrt(2.0 * std::max(fill[a], 0.0)), 0.1, 1.0); }
 };
 
-// Fluid where fluid particles are, a wall where a body's particles are or where the cell reaches
-// more than 1 % of a cell past a container face (the container's own particles lie on its faces,
-// some of them cell faces), air elsewhere.
+// The weight of a share's tent (1 - |t| over t in [-1, 1]) within [lo, hi].
+double tent_within(double lo, double hi) {
+  const auto below = [](double t) {
+    t = std::clamp(t, -1.0, 1.0);
+    return t <= 0.0 ? 0.5 * (1.0 + t) * (1.0 + t) : 1.0 - 0.5 * (1.0 - t) * (1.0 - t);
+  };
+  return below(hi) - below(lo);
+}
+
+// Fills over the part of each cell's shares inside the container (a cell a wall cuts, full of
+// water, is full); then fluid where the cell is at least half full (its centre in the fluid) and
+// overlaps the container by more than 1 % of a cell, a wall where a body's particles are or where
+// the cell reaches more than 1 % of a cell past a container face (the container's own particles
+// lie on its faces, some of them cell faces), air elsewhere.
 void classify(Problem& pb, const Scene& scene, const std::vector<long>& body_particles) {
   const Grid& g = pb.g;
+  const glm::dvec3 &bmin = scene.container.min, &bmax = scene.container.max;
+  const double slack = 0.01 * g.cell;
   pb.type.assign(g.count(), kAir);
   for (long z = 0; z < g.nz; ++z)
     for (long y = 0; y < g.ny; ++y)
       for (long x = 0; x < g.nx; ++x) {
         const long c = g.key(x, y, z);
-        const glm::dvec3 lo = g.origin + g.cell * glm::dvec3(x, y, z);
-        bool past = false;
-        for (int a = 0; a < 3; ++a)
-          past = past || lo[a] < scene.container.min[a] - 0.01 * g.cell ||
-                 lo[a] + g.cell > scene.container.max[a] + 0.01 * g.cell;
-        pb.type[c] = pb.fluid[c] > 0 ? kFluid : (body_particles[c] > 0 || past) ? kWall : kAir;
+        const glm::dvec3 lo = g.origin + g.cell * glm::dvec3(x, y, z), centre = lo + glm::dvec3(0.5 * g.cell);
+        double accessible = 1.0;
+        bool past = false, outside = false;
+        for (int a = 0; a < 3; ++a) {
+          accessible *= tent_within((bmin[a] - centre[a]) / g.cell, (bmax[a] - centre[a]) / g.cell);
+          past = past || lo[a] < bmin[a] - slack || lo[a] + g.cell > bmax[a] + slack;
+          outside = outside || lo[a] + g.cell < bmin[a] + slack || lo[a] > bmax[a] - slack;
+        }
+        pb.fill[c] = accessible > 0.0 ? pb.fill[c] / accessible : 0.0;
+        pb.type[c] = pb.fill[c] >= 0.5 && !outside ? kFluid : (body_particles[c] > 0 || past) ? kWall : kAir;
       }
 }
 
@@ -93,7 +109,7 @@ void solve_pressure(Problem& pb, int sweeps, double omega) {
     if (pb.type[c] != kFluid) continue;
     double d = 1e-4;
     pb.each_face(c, [&](int, long k) {
-      d += pb.type[k] == kFluid ? 1.0 : pb.type[k] == kAir ? 1.0 / pb.gap(c) : 0.0;
+      d += pb.type[k] == kFluid ? 1.0 : pb.type[k] == kAir ? 1.0 / pb.gap(k) : 0.0;
     });
     diagonal[c] = d;
   }
@@ -124,7 +140,7 @@ std::vector<double> centre_values(const Problem& pb) {
       if (pb.type[k] != kFluid) return;
       ++m;
       if (pb.type[c] == kAir) {
-        s += pb.p[k] * (1.0 - 1.0 / pb.gap(k));
+        s += pb.p[k] * (1.0 - 1.0 / pb.gap(c));
         return;
       }
       const long x = k % g.nx + kFace[f][0], y = (k / g.nx) % g.ny + kFace[f][1], z = k / (g.nx * g.ny) + kFace[f][2];
@@ -160,32 +176,47 @@ glm::dvec3 down_the_gradient(const Grid& g, const std::vector<double>& centre, c
   }
   return -grad / g.cell;
 }
-}  // namespace
 
-void ReferenceSolver::assign_coarse_cells() {
-  const Grid g = solver_grid(scene_, h_);
-  coarse_cell_.resize(xp_.size());
-  for (std::size_t i = 0; i < xp_.size(); ++i) coarse_cell_[i] = g.key_of(xp_[i]);
+// Particle at x: the cells of the 2 x 2 x 2 block of centres around it, with their trilinear
+// shares (those of cells past the grid dropped).
+template <class F>
+void each_share(const Grid& g, const glm::dvec3& x, F&& f) {
+  const glm::dvec3 u = (x - g.origin) / g.cell - glm::dvec3(0.5);
+  const glm::dvec3 lo = glm::floor(u), t = u - lo;
+  for (int corner = 0; corner < 8; ++corner) {
+    const long o[3] = {corner & 1, (corner >> 1) & 1, (corner >> 2) & 1};
+    const long cx = static_cast<long>(lo.x) + o[0], cy = static_cast<long>(lo.y) + o[1],
+               cz = static_cast<long>(lo.z) + o[2];
+    if (!g.inside(cx, cy, cz)) continue;
+    double w = 1.0;
+    for (int a = 0; a < 3; ++a) w *= o[a] ? t[a] : 1.0 - t[a];
+    f(g.key(cx, cy, cz), w);
+  }
 }
+}  // namespace
 
 void ReferenceSolver::coarse_correction() {
   Problem pb;
   pb.g = solver_grid(scene_, h_);
   const std::size_t n = xp_.size();
   const long cells = pb.g.count();
-  pb.fluid.assign(cells, 0);
+  pb.fill.assign(cells, 0.0);
   pb.source.assign(cells, 0.0);
-  pb.full = pb.g.cell * pb.g.cell * pb.g.cell / volume_;
+  const double full = pb.g.cell * pb.g.cell * pb.g.cell / volume_;  // particles that fill a cell
   rho_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     rho_[i] = density_ratio(i);
-    ++pb.fluid[coarse_cell_[i]];
-    pb.source[coarse_cell_[i]] += rho_[i] - 1.0;
+    each_share(pb.g, xp_[i], [&](long c, double w) {
+      pb.fill[c] += w / full;
+      pb.source[c] += w * (rho_[i] - 1.0);
+    });
   }
   std::vector<long> body_particles(cells, 0);
   for (std::size_t b = 0; b < xb_.size(); ++b)
     if (body_of_[b] != 0) ++body_particles[pb.g.key_of(xb_[b])];
   classify(pb, scene_, body_particles);
+  for (long c = 0; c < cells; ++c)
+    if (pb.type[c] != kFluid) pb.source[c] = 0.0;
   if (coarse_pressure_.size() != static_cast<std::size_t>(cells)) coarse_pressure_.assign(cells, 0.0);
   pb.p = coarse_pressure_;
   solve_pressure(pb, scene_.solver.coarse_sweeps, scene_.solver.coarse_omega);
@@ -193,14 +224,14 @@ void ReferenceSolver::coarse_correction() {
   const std::vector<double> centre = centre_values(pb);
   std::vector<glm::dvec3> d(n);
   for (std::size_t i = 0; i < n; ++i) d[i] = down_the_gradient(pb.g, centre, xp_[i]);
-  // The first-order change of each rho_i / rho0 under the move, summed by cell; the step s fits
-  // the compressed fluid cells' sources B_c + s dB_c = 0 by least squares.
+  // The first-order change of each rho_i / rho0 under the move, spread by the same shares; the
+  // step s fits the compressed fluid cells' sources B_c + s dB_c = 0 by least squares.
   std::vector<double> change(cells, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     double dc = 0.0;
     for (int j : nf_[i]) dc += volume_ * glm::dot(kernel_gradient(xp_[i] - xp_[j]), d[i] - d[j]);
     for (int b : nb_[i]) dc += vb_[b] * glm::dot(kernel_gradient(xp_[i] - xb_[b]), d[i]);
-    change[coarse_cell_[i]] += dc;
+    each_share(pb.g, xp_[i], [&](long c, double w) { change[c] += w * dc; });
   }
   double num = 0.0, den = 0.0;
   for (long c = 0; c < cells; ++c) {

@@ -65,7 +65,6 @@ void ReferenceSolver::find_neighbours() {
     nf_[i] = std::move(f);
     nb_[i] = boundary.within(xp_[i]);
   }
-  if (scene_.solver.coarse_correction) assign_coarse_cells();
 }
 
 }  // namespace dfpbf::reference

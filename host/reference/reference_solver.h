@@ -147,7 +147,6 @@ class ReferenceSolver {
   // Before step 4's iterations (solver.coarse_correction; reference_coarse.cpp): the coarse
   // pressure problem on the cells of the step's neighbour grid, and the move down its gradient.
   void coarse_correction();
-  void assign_coarse_cells();  // at the neighbour search: each particle's cell of that grid
   void move_by(const std::vector<glm::dvec3>& d, double s);  // the coarse move, as a correction is kept
   // x* = weight (x* - before_last) + before_last, within the container (Chebyshev acceleration).
   void extrapolate(const std::vector<glm::dvec3>& before_last, double weight);
@@ -180,7 +179,6 @@ class ReferenceSolver {
   std::vector<double> dfsph_sum_[2];              // DFSPH's summed multipliers: divergence, density
   double dfsph_last_dt_ = 0.0;
   std::vector<std::vector<int>> nf_, nb_;
-  std::vector<long> coarse_cell_;  // each fluid particle's cell at the neighbour search (the coarse correction's)
   std::vector<double> coarse_pressure_;  // the coarse correction's pressure, kept for the next step
   PulseCounter wind_pulses_;
 };
