@@ -463,12 +463,12 @@ class CudaBackend final : public Backend {
   uint32_t bound_count_seen_ = 0, bound_first_seen_ = kNone;
 };
 
-void CudaBackend::check_fits(std::size_t boundary_particles) const {
-  // Refuse a run that cannot fit, with the numbers.
+void CudaBackend::check_fits(std::size_t boundary_particles) const {  // refuse a run that cannot fit, with the numbers
   std::size_t free_b = 0, total_b = 0;
   DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
   const std::size_t need = cuda_backend_bytes_needed(n_, boundary_particles, config_.grid.cell_count(),
-                                                     config_.warm_start > 0.0f, config_.chebyshev_rho > 0.0f);
+                                                     config_.warm_start > 0.0f, config_.chebyshev_rho > 0.0f,
+                                                     config_.coarse_sweeps > 0);
   if (need > free_b) {
     throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
                              " MiB of device memory and " + device_name_ + " has " + std::to_string(free_b >> 20) +

@@ -9,16 +9,19 @@
 namespace dfpbf {
 
 std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells, bool warm_start,
-                                      bool chebyshev, double neighbours, double boundary_neighbours) {
+                                      bool chebyshev, bool coarse, double neighbours, double boundary_neighbours) {
   const double per_fluid = 4 * sizeof(Vec3)                        // x, x*, v, delta (also the gather's target)
                            + 2 * sizeof(uint32_t)                  // id and its scratch
                            + (warm_start ? 6 : 4) * sizeof(float)  // alpha, lambda, density, divergence (+ 2)
                            + (chebyshev ? 2 : 0) * sizeof(Vec3)    // the sweep's start and the iterate before last
                            + 3 * sizeof(uint32_t)                  // keys, rank, permutation
                            + 2 * sizeof(uint32_t)                  // neighbour offsets (counts scanned in place)
+                           + (coarse ? 1 : 0) * sizeof(float)      // the coarse correction's density change
                            + 1.1 * (neighbours + boundary_neighbours) * sizeof(uint32_t);
   const double per_boundary = 2 * sizeof(Vec3) + sizeof(float) + sizeof(uint32_t);  // x, v, volume, body
-  const double per_cell = 2 * sizeof(uint32_t);  // fluid and boundary cell starts
+  // Fluid and boundary cell starts; the coarse correction's type, fill, source, diagonal,
+  // pressure, centre value, the fit's two terms and its partial sums (coarse_correction_device.cuh).
+  const double per_cell = 2 * sizeof(uint32_t) + (coarse ? sizeof(uint8_t) + 7 * sizeof(float) + 16.0 / 256 : 0.0);
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
 }
 

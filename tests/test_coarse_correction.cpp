@@ -101,10 +101,10 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
 
 // The column's density iterations with the coarse correction (steps 41-80) against the paper's
 // solver, and both against the paper's solver at eta / 100 after 40 steps. This column is five
-// cells wide, where the correction does least (the 73.4k tall column, 50 cells long, takes 4.8
-// iterations against 10.6). Measured at commit time: 41.6 plain, 26.0 with the correction;
-// position gaps to the tight run 1.2 and 4.7 mm rms (0.05 and 0.19 r); kinetic energy 0.12 % under
-// and 0.26 % over the tight run's.
+// cells wide, where the correction does least (the 73.4k tall column, 50 cells long, takes 5.5
+// iterations against 10.6). Measured at commit time (cf17008): 41.6 plain, 28.1 with the
+// correction; position gaps to the tight run 1.2 and 4.7 mm rms (0.05 and 0.19 r); kinetic energy
+// 0.12 % under and 0.22 % over the tight run's.
 TEST(CoarseCorrection, TallColumnNeedsFewerIterationsAndFollowsATightSolve) {
   Scene tight = tall_column(false);
   tight.solver.density_error = 1e-6;

@@ -34,10 +34,10 @@ struct CoarseSourcePhase {
   float* source;
   float* pressure;
   DFPBF_HD void operator()(uint32_t c) const {
-    const float f = coarse_fill(grid, c);
-    fill[c] = f;
-    type[c] = coarse_cell_type(grid, c, f);
-    source[c] = type[c] == kFluidCell ? coarse_source(grid, c, density) : 0.0f;
+    const CellShares s = coarse_fill_and_source(grid, c, density);
+    fill[c] = s.weight;
+    type[c] = coarse_cell_type(grid, c, s.weight);
+    source[c] = type[c] == kFluidCell ? s.value : 0.0f;
     if (type[c] != kFluidCell) pressure[c] = 0.0f;
   }
 };

@@ -27,7 +27,7 @@ struct CoarseGrid {
   Vec3 box_min, box_max;           // the container: cells that reach past a face are walls
   float full;                      // fluid particles that fill a cell: H^3 / V
   const Vec3* x = nullptr;         // the fluid particles' x*, in cell order
-  const float* fill = nullptr;     // each cell's fill (coarse_fill), once the source phase wrote it
+  const float* fill = nullptr;     // each cell's fill (coarse_fill_and_source), once the source phase wrote it
 };
 
 DFPBF_HD inline void cell_coords(const GridGeometry& g, uint32_t c, int& x, int& y, int& z) {
@@ -55,19 +55,24 @@ DFPBF_HD inline float cic_weight(const GridGeometry& g, int x, int y, int z, Vec
   const float wx = 1.0f - fabsf((p.x - g.origin.x) * g.inv_cell_size - (static_cast<float>(x) + 0.5f));
   const float wy = 1.0f - fabsf((p.y - g.origin.y) * g.inv_cell_size - (static_cast<float>(y) + 0.5f));
   const float wz = 1.0f - fabsf((p.z - g.origin.z) * g.inv_cell_size - (static_cast<float>(z) + 0.5f));
-  return fmaxf(wx, 0.0f) * fmaxf(wy, 0.0f) * fmaxf(wz, 0.0f);
+  return wx > 0.0f && wy > 0.0f && wz > 0.0f ? wx * wy * wz : 0.0f;  // no libm call on the host
 }
 
-// The sum over fluid particles of share * value(i) at cell c, gathered from the 27 cells around
-// it in key order, each cell's particles in their order: the same bits on every backend and for
-// any number of threads. A particle has moved less than a cell since the sort, so the 27 cells
-// hold every particle with a share.
+// A cell's sums over the fluid particles' shares w: of w, and of w value(i).
+struct CellShares {
+  float weight;
+  float value;
+};
+
+// Gathered from the 27 cells around c in key order, each cell's particles in their order: the
+// same bits on every backend and for any number of threads. A particle has moved less than a cell
+// since the sort, so the 27 cells hold every particle with a share.
 template <class Value>
-DFPBF_HD inline float cic_gather(const CoarseGrid& cg, uint32_t c, Value value) {
+DFPBF_HD inline CellShares cic_gather(const CoarseGrid& cg, uint32_t c, Value value) {
   const GridGeometry& g = cg.geometry;
   int x, y, z;
   cell_coords(g, c, x, y, z);
-  float s = 0.0f;
+  CellShares s{0.0f, 0.0f};
   for (int Z = z - 1; Z <= z + 1; ++Z)
     for (int Y = y - 1; Y <= y + 1; ++Y)
       for (int X = x - 1; X <= x + 1; ++X) {
@@ -75,7 +80,9 @@ DFPBF_HD inline float cic_gather(const CoarseGrid& cg, uint32_t c, Value value) 
         const uint32_t k = g.key(X, Y, Z);
         for (uint32_t i = cg.fluid_start[k]; i < cg.fluid_start[k + 1]; ++i) {
           const float w = cic_weight(g, x, y, z, cg.x[i]);
-          if (w > 0.0f) s += w * value(i);
+          if (w <= 0.0f) continue;
+          s.weight += w;
+          s.value += w * value(i);
         }
       }
   return s;
@@ -101,12 +108,15 @@ DFPBF_HD inline float coarse_accessible(const CoarseGrid& cg, uint32_t c) {
   return a;
 }
 
-// How full cell c is, 1 inside the fluid: its particles' shares over those of a full cell, of the
-// part of the cell inside the container (so that a cell a wall cuts, full of water, counts as
-// full). With shares a cell is half full exactly when the free surface passes its centre.
-DFPBF_HD inline float coarse_fill(const CoarseGrid& cg, uint32_t c) {
+// How full cell c is (1 inside the fluid: its particles' shares over those of a full cell, of the
+// part of the cell inside the container, so that a cell a wall cuts, full of water, counts as
+// full; with shares a cell is half full exactly when the free surface passes its centre), and its
+// source: the share-weighted sum of rho_i / rho0 - 1, signed, so that the lattice's
+// particle-scale noise cancels within a cell. One gather for both.
+DFPBF_HD inline CellShares coarse_fill_and_source(const CoarseGrid& cg, uint32_t c, const float* density_ratio) {
   const float a = coarse_accessible(cg, c);
-  return a > 0.0f ? cic_gather(cg, c, [](uint32_t) { return 1.0f; }) / (cg.full * a) : 0.0f;
+  const CellShares s = cic_gather(cg, c, [density_ratio](uint32_t i) { return density_ratio[i] - 1.0f; });
+  return CellShares{a > 0.0f ? s.weight / (cg.full * a) : 0.0f, s.value};
 }
 
 // Fluid where the cell's centre lies in the fluid (fill >= 1/2, the ghost-fluid reading of a
@@ -131,12 +141,6 @@ DFPBF_HD inline uint8_t coarse_cell_type(const CoarseGrid& cg, uint32_t c, float
                     lo.x + h > cg.box_max.x + slack || lo.y + h > cg.box_max.y + slack ||
                     lo.z + h > cg.box_max.z + slack;
   return past ? kSolidCell : kAirCell;
-}
-
-// The cell's source: the share-weighted sum of rho_i / rho0 - 1, signed, so that the lattice's
-// particle-scale noise cancels within a cell.
-DFPBF_HD inline float coarse_source(const CoarseGrid& cg, uint32_t c, const float* density_ratio) {
-  return cic_gather(cg, c, [density_ratio](uint32_t i) { return density_ratio[i] - 1.0f; });
 }
 
 // Ghost fluid at the free surface: the distance, in cells, from the centre of a fluid cell to
@@ -265,7 +269,7 @@ struct CoarseFit {
 DFPBF_HD inline CoarseFit coarse_fit(const CoarseGrid& cg, const uint8_t* type, const float* source,
                                      const float* change, uint32_t c) {
   if (type[c] != kFluidCell || source[c] <= 0.0f) return CoarseFit{0.0f, 0.0f};
-  const float dc = cic_gather(cg, c, [change](uint32_t i) { return change[i]; });
+  const float dc = cic_gather(cg, c, [change](uint32_t i) { return change[i]; }).value;
   return CoarseFit{source[c] * dc, dc * dc};
 }
 

@@ -13,10 +13,11 @@ namespace dfpbf {
 
 // Device bytes a run of this size needs (neighbour lists at `neighbours` fluid and
 // `boundary_neighbours` boundary entries a particle, with the lists' growth slack; the warm
-// start's two floats a particle where it is on, Chebyshev's two positions where it is on).
+// start's two floats a particle where it is on, Chebyshev's two positions where it is on, the
+// coarse correction's cell arrays where it is on).
 std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells,
-                                      bool warm_start = false, bool chebyshev = false, double neighbours = 45.0,
-                                      double boundary_neighbours = 25.0);
+                                      bool warm_start = false, bool chebyshev = false, bool coarse = false,
+                                      double neighbours = 45.0, double boundary_neighbours = 25.0);
 
 // Throws std::runtime_error (CUDA failures, too little device memory: how much was needed and
 // how much was free) when it cannot run.
