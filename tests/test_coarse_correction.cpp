@@ -1,7 +1,8 @@
 // The coarse correction of the density solve (solver.coarse_correction, coarse_pressure.cuh,
 // docs/physics.md "The coarse correction"): its pressure problem on a column of cells has the
-// hydrostatic answer, a tall column needs far fewer density iterations and still follows a run to
-// a hundred times smaller eta, the engine matches the independent reference on scenes nobody
+// hydrostatic answer, the cells' sums do not jump when a particle crosses a cell face, a tall
+// column needs far fewer density iterations and still follows a run to a hundred times smaller
+// eta, the engine matches the independent reference on scenes nobody
 // tuned for, the loader refuses it where it does not apply, and the CUDA backend agrees with the
 // CPU backend (skipped without a GPU).
 #include "cuda_test_support.h"
@@ -17,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -55,7 +57,8 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
   for (uint32_t c = 0; c < cells; ++c) fluid_start[c + 1] = fluid_start[c] + (c >= 1 && c <= 6 ? per_cell : 0);
   for (uint32_t c = 0; c < cells; ++c) boundary_start[c + 1] = boundary_start[c] + (c == 0 ? 4 : 0);
   std::vector<Vec3> x(fluid_start[cells]);
-  for (uint32_t i = 0; i < x.size(); ++i) x[i] = Vec3{0.05f, 0.05f, 0.1f + (static_cast<float>(i) + 0.5f) * 0.1f / per_cell};
+  for (uint32_t i = 0; i < x.size(); ++i)
+    x[i] = Vec3{0.05f, 0.05f, 0.1f + (static_cast<float>(i) + 0.5f) * 0.1f / per_cell};
   const std::vector<uint32_t> body(4, 1);  // a body's particles in the lowest cell
   std::vector<float> fill(cells);
   CoarseGrid grid{g, fluid_start.data(), boundary_start.data(), body.data(), Vec3{-1.0f, -1.0f, -1.0f},
@@ -66,7 +69,8 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
   for (uint32_t i = fluid_start[1]; i < fluid_start[2]; ++i) density[i] = 1.0f + 1.0f / per_cell;
   std::vector<uint8_t> type(cells);
   std::vector<float> source(cells), diagonal(cells), pressure(cells, 0.0f), ghost(cells);
-  parallel_for(cells, CoarseSourcePhase{grid, density.data(), fill.data(), type.data(), source.data(), pressure.data()});
+  parallel_for(cells,
+               CoarseSourcePhase{grid, density.data(), fill.data(), type.data(), source.data(), pressure.data()});
   EXPECT_EQ(type[0], kSolidCell);
   EXPECT_EQ(type[1], kFluidCell);
   EXPECT_EQ(type[6], kFluidCell);
@@ -96,6 +100,72 @@ TEST(CoarseCorrection, PressureOfAColumnOfCellsIsHydrostatic) {
     const Vec3 d = coarse_displacement(g, ghost.data(), Vec3{0.05f, 0.05f, z});
     EXPECT_NEAR(d.z, (z < 0.25f ? f1 : f) * 10.0f, 0.02f) << "at z = " << z;
     EXPECT_NEAR(d.x, 0.0f, 1e-4f);
+  }
+}
+
+// The cause of the drift between engine and reference that the shares removed: with membership a
+// particle crossing a cell face by a hair moved its whole count and source from one cell to the
+// next. With shares the cells' fill and source move with the particle, continuously: a particle
+// moved 2e-5 cells across a face (and sorted again) changes no cell's sums by more than that.
+TEST(CoarseCorrection, CellSumsAreContinuousAcrossCellFaces) {
+  GridGeometry g{};
+  g.origin = Vec3{0.0f, 0.0f, 0.0f};
+  g.cell_size = 0.1f;
+  g.inv_cell_size = 10.0f;
+  g.nx = g.ny = g.nz = 5;
+  const uint32_t cells = g.cell_count();
+  test::SceneDice rng(7);
+  std::vector<Vec3> start(120);
+  std::vector<float> density(start.size());
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    start[i] = Vec3{static_cast<float>(rng.uniform(0.12, 0.38)), static_cast<float>(rng.uniform(0.12, 0.38)),
+                    static_cast<float>(rng.uniform(0.12, 0.38))};
+    density[i] = static_cast<float>(rng.uniform(0.99, 1.02));
+  }
+  const std::vector<uint32_t> boundary_start(cells + 1, 0);
+  // Fill and source of every cell with the particles sorted into the cells they lie in.
+  const auto sums = [&](const std::vector<Vec3>& x) {
+    std::vector<uint32_t> order(x.size()), fluid_start(cells + 1, 0);
+    for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](uint32_t a, uint32_t b) { return g.key_of(x[a]) < g.key_of(x[b]); });
+    std::vector<Vec3> sorted(x.size());
+    std::vector<float> rho(x.size());
+    for (uint32_t k = 0; k < order.size(); ++k) {
+      sorted[k] = x[order[k]];
+      rho[k] = density[order[k]];
+      ++fluid_start[g.key_of(sorted[k]) + 1];
+    }
+    for (uint32_t c = 0; c < cells; ++c) fluid_start[c + 1] += fluid_start[c];
+    std::vector<float> fill(cells), source(cells), pressure(cells, 0.0f);
+    std::vector<uint8_t> type(cells);
+    CoarseGrid grid{g, fluid_start.data(), boundary_start.data(), nullptr, Vec3{-1.0f, -1.0f, -1.0f},
+                    Vec3{2.0f, 2.0f, 2.0f}, 8.0f};
+    grid.x = sorted.data();
+    grid.fill = fill.data();
+    parallel_for(cells,
+                 CoarseSourcePhase{grid, rho.data(), fill.data(), type.data(), source.data(), pressure.data()});
+    return std::make_pair(fill, source);
+  };
+  for (const int axis : {0, 1, 2}) {
+    std::vector<Vec3> before = start, after = start;
+    float* b = &before[0].x + axis;
+    float* a = &after[0].x + axis;
+    *b = 0.2f - 1e-6f;  // particle 0 just below the face between cells 1 and 2 on this axis
+    *a = 0.2f + 1e-6f;  // and just above it
+    ASSERT_NE(g.key_of(before[0]), g.key_of(after[0]));
+    const auto [fill_b, source_b] = sums(before);
+    const auto [fill_a, source_a] = sums(after);
+    double fill_jump = 0.0, source_jump = 0.0, fill_total = 0.0;
+    for (uint32_t c = 0; c < cells; ++c) {
+      fill_jump = std::max(fill_jump, static_cast<double>(std::fabs(fill_a[c] - fill_b[c])));
+      source_jump = std::max(source_jump, static_cast<double>(std::fabs(source_a[c] - source_b[c])));
+      fill_total += fill_b[c];
+    }
+    EXPECT_GT(fill_total, 10.0) << "the particles fill cells";
+    // A particle's whole count in a cell is 1 / 8 of the fill; its share moves by ~2e-5 of that.
+    EXPECT_LT(fill_jump, 1e-5) << "axis " << axis;
+    EXPECT_LT(source_jump, 1e-5) << "axis " << axis;
   }
 }
 
