@@ -82,8 +82,8 @@ double CoarseCorrectionGpu::apply(const EngineConfig& config, CoarseCellRanges c
 }
 
 std::size_t CoarseCorrectionGpu::bytes() const {
-  return type_.bytes() + fill_.bytes() + source_.bytes() + diagonal_.bytes() + pressure_.bytes() + ghost_.bytes() + change_.bytes() +
-         fit_a_.bytes() + fit_b_.bytes() + partial_.bytes() + total_.bytes();
+  return type_.bytes() + fill_.bytes() + source_.bytes() + diagonal_.bytes() + pressure_.bytes() + ghost_.bytes() +
+         change_.bytes() + fit_a_.bytes() + fit_b_.bytes() + partial_.bytes() + total_.bytes();
 }
 
 }  // namespace dfpbf

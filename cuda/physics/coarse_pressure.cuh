@@ -65,8 +65,12 @@ struct CellShares {
 };
 
 // Gathered from the 27 cells around c in key order, each cell's particles in their order: the
-// same bits on every backend and for any number of threads. A particle has moved less than a cell
-// since the sort, so the 27 cells hold every particle with a share.
+// same bits on every backend and for any number of threads. The 27 cells hold every particle with
+// a share in c as long as no particle has moved more than half a cell from the cell the step's
+// sort put it in; the correction runs right after the sort, and only the warm start's first
+// correction (within the trust region, 0.5 r = an eighth of a cell by default) moves them between. A
+// particle moved further would lose shares here but not in the reference, which spreads from
+// each particle's position.
 template <class Value>
 DFPBF_HD inline CellShares cic_gather(const CoarseGrid& cg, uint32_t c, Value value) {
   const GridGeometry& g = cg.geometry;
