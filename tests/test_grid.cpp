@@ -1,5 +1,6 @@
 // The counting-sort grid's neighbour sets equal brute force exactly: random points (negative
-// coordinates included), points on cell faces, and both fluid-fluid and fluid-boundary sets.
+// coordinates included), points on cell faces, rows longer than the CPU count's scratch, more
+// particles than one of its blocks, and both fluid-fluid and fluid-boundary sets.
 #include "engine_test_support.h"
 
 #include <gtest/gtest.h>
@@ -57,6 +58,12 @@ void expect_neighbours_equal_brute_force(const std::vector<Vec3>& fluid, const s
     boundary_original[s] = static_cast<uint32_t>(it - boundary.begin());
   }
   PairSet got_fluid, got_boundary;
+  // The walk visits the 9 rows of cells in key order, which is the sorted order, so every row
+  // comes out in increasing index: the order the GPU's lanes number their hits in as well.
+  for (uint32_t s = 0; s < fluid.size(); ++s) {
+    for (uint32_t k = fo[s] + 1; k < fo[s + 1]; ++k) ASSERT_LT(fi[k - 1], fi[k]) << "fluid row " << s;
+    for (uint32_t k = bo[s] + 1; k < bo[s + 1]; ++k) ASSERT_LT(bi[k - 1], bi[k]) << "boundary row " << s;
+  }
   for (uint32_t s = 0; s < fluid.size(); ++s) {
     for (uint32_t k = fo[s]; k < fo[s + 1]; ++k) {
       const bool fresh = got_fluid.insert({ids[s], ids[fi[k]]}).second;
@@ -80,6 +87,31 @@ TEST(EngineGrid, RandomPointsWithNegativeCoordinatesMatchBruteForce) {
     for (auto& p : boundary) p = Vec3{ux(rng), uy(rng), uz(rng)};
     expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
   }
+}
+
+// The CPU's count keeps 48 fluid and 64 boundary hits a particle for the fill to copy; longer
+// rows are walked again. Here every row is longer.
+TEST(EngineGrid, RowsLongerThanTheCountsScratchMatchBruteForce) {
+  const float h = 0.1f;
+  const Vec3 lo{0, 0, 0}, hi{0.4f, 0.4f, 0.4f};
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> u(0.17f, 0.23f);  // a cluster well inside h of itself
+  std::vector<Vec3> fluid(300), boundary(200);
+  for (auto& p : fluid) p = Vec3{u(rng), u(rng), u(rng)};
+  for (auto& p : boundary) p = Vec3{u(rng), u(rng), u(rng)};
+  expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
+}
+
+// The CPU builds the rows in blocks of 16,384 particles; the offsets run on across blocks.
+TEST(EngineGrid, MoreParticlesThanOneRowBlockMatchBruteForce) {
+  const float h = 0.05f;
+  const Vec3 lo{0, 0, 0}, hi{1.0f, 0.6f, 0.5f};
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> ux(lo.x, hi.x), uy(lo.y, hi.y), uz(lo.z, hi.z);
+  std::vector<Vec3> fluid(20000), boundary(3000);
+  for (auto& p : fluid) p = Vec3{ux(rng), uy(rng), uz(rng)};
+  for (auto& p : boundary) p = Vec3{ux(rng), uy(rng), uz(rng)};
+  expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
 }
 
 TEST(EngineGrid, PointsOnCellFacesMatchBruteForce) {

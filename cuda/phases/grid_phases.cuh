@@ -1,6 +1,7 @@
 // The neighbour sets of a step (A4 line 5) as compressed rows, built by two phases: count each
 // particle's neighbours into its offset slot (scanned afterwards), then fill the rows in the
-// grid's scan order, so the rows do not depend on the number of threads or lanes. Plus the bare pass
+// grid's scan order, so the rows do not depend on the number of threads or lanes. On the CPU
+// the count keeps the hits it walks and the fill copies them (RowScratch). Plus the bare pass
 // and the boundary volumes, which walk the grid directly.
 #pragma once
 
@@ -8,39 +9,69 @@
 #include "cuda/physics/bare_neighbour_pass.cuh"
 #include "cuda/physics/boundary_volume.cuh"
 #include "cuda/physics/grid_cell.cuh"
+#include "cuda/physics/neighbour_lanes.cuh"
 #include "cuda/physics/rigid_pose.cuh"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace dfpbf {
 
 // Lane phases (neighbour_row_phases.cuh): on the GPU L threads share a particle's walk of the
 // grid, so the reads of a row's candidates are coalesced. Run over n + 1 particles: slot n gets
 // 0, so that the exclusive scan's last value is the total.
+// On the CPU (one thread a particle) the count also keeps each particle's first `capacity` hits
+// in a scratch row of its own, so that the fill copies them instead of walking the cells again
+// (the walk is most of the fill's time); a row longer than that is walked again by the fill.
+// The scratch holds one block of particles; the GPU passes none.
+struct RowScratch {
+  uint32_t* fluid = nullptr;     // block * fluid_capacity, row k for particle first + k; null: none
+  uint32_t* boundary = nullptr;  // block * boundary_capacity
+  uint32_t fluid_capacity = 0, boundary_capacity = 0;
+};
+
+// Particle first + k, into its counts at fluid_count[k] and boundary_count[k].
 struct CountNeighboursPhase {
   GridView fluid, boundary;
   uint32_t n;
   float h2;
   uint32_t* fluid_count;
   uint32_t* boundary_count;
+  RowScratch scratch{};
+  uint32_t first = 0;
   template <class Lanes>
-  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+  DFPBF_HD void operator()(uint32_t k, const Lanes& lanes, bool writes) const {
+    const uint32_t i = first + k;
     if (i == n) {
       if (writes) {
-        fluid_count[n] = 0;
-        boundary_count[n] = 0;
+        fluid_count[k] = 0;
+        boundary_count[k] = 0;
       }
       return;
     }
     const Vec3 p = fluid.x[i];
+    if constexpr (std::is_same_v<Lanes, SingleLane>) {
+      if (scratch.fluid) {
+        fluid_count[k] = store_points_near(fluid, p, h2, i, scratch.fluid + std::size_t{k} * scratch.fluid_capacity,
+                                           scratch.fluid_capacity);
+        boundary_count[k] = store_points_near(boundary, p, h2, 0xffffffffu,
+                                              scratch.boundary + std::size_t{k} * scratch.boundary_capacity,
+                                              scratch.boundary_capacity);
+        return;
+      }
+    }
     const auto none = [](uint32_t, uint32_t) {};
     const uint32_t cf = for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; }, none);
     const uint32_t cb = for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; }, none);
     if (!writes) return;
-    fluid_count[i] = cf;
-    boundary_count[i] = cb;
+    fluid_count[k] = cf;
+    boundary_count[k] = cb;
   }
 };
+
+DFPBF_HD inline void copy_row(const uint32_t* from, uint32_t length, uint32_t* to) {
+  for (uint32_t k = 0; k < length; ++k) to[k] = from[k];
+}
 
 // Every lane writes its own hits, at their numbers in the row: the rows are the same entries in
 // the same order as one thread's walk.
@@ -51,16 +82,33 @@ struct FillNeighboursPhase {
   uint32_t* fluid_indices;
   const uint32_t* boundary_offsets;
   uint32_t* boundary_indices;
+  RowScratch scratch{};
+  uint32_t first = 0;  // the phase's k is particle first + k
   template <class Lanes>
-  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+  DFPBF_HD void operator()(uint32_t k, const Lanes& lanes, bool writes) const {
+    const uint32_t i = first + k;
     const bool group_writes = lanes.group_writes(writes);  // false: a group repeating the last particle
     const Vec3 p = fluid.x[i];
     uint32_t* const frow = fluid_indices + fluid_offsets[i];
     uint32_t* const brow = boundary_indices + boundary_offsets[i];
+    if constexpr (std::is_same_v<Lanes, SingleLane>) {
+      if (scratch.fluid) {
+        const uint32_t lf = fluid_offsets[i + 1] - fluid_offsets[i], lb = boundary_offsets[i + 1] - boundary_offsets[i];
+        if (lf <= scratch.fluid_capacity)
+          copy_row(scratch.fluid + std::size_t{k} * scratch.fluid_capacity, lf, frow);
+        else
+          store_points_near(fluid, p, h2, i, frow, lf);
+        if (lb <= scratch.boundary_capacity)
+          copy_row(scratch.boundary + std::size_t{k} * scratch.boundary_capacity, lb, brow);
+        else
+          store_points_near(boundary, p, h2, 0xffffffffu, brow, lb);
+        return;
+      }
+    }
     for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; },
-                                 [&](uint32_t j, uint32_t k) { if (group_writes) frow[k] = j; });
+                                 [&](uint32_t j, uint32_t m) { if (group_writes) frow[m] = j; });
     for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; },
-                                 [&](uint32_t b, uint32_t k) { if (group_writes) brow[k] = b; });
+                                 [&](uint32_t b, uint32_t m) { if (group_writes) brow[m] = b; });
   }
 };
 

@@ -99,4 +99,24 @@ DFPBF_HD inline uint32_t for_each_point_near_numbered(GridView g, Vec3 p, float 
   return found;
 }
 
+// One thread's walk that stores its hits as it counts them: every candidate is stored at the
+// row's next free slot and the slot advances on a hit, so the loop has no branch on the hit (a
+// branch a candidate, taken at random about one time in six, made the fill twice the count's
+// time on the CPU). A miss's store is overwritten by the next hit; past `capacity` stores go to
+// a sink, so nothing is written outside the row, and the count is still exact. Same entries, same
+// order as for_each_point_near_numbered. `skip` is a point to leave out (the particle itself).
+DFPBF_HD inline uint32_t store_points_near(GridView g, Vec3 p, float radius2, uint32_t skip, uint32_t* row,
+                                           uint32_t capacity) {
+  uint32_t found = 0, sink = 0;
+  for_each_row_near(g, p, [&](uint32_t begin, uint32_t end) {
+    for (uint32_t j = begin; j < end; ++j) {
+      const bool hit = (length_squared(p - g.x[j]) < radius2) & (j != skip);
+      uint32_t* const slot = found < capacity ? row + found : &sink;
+      *slot = j;
+      found += hit ? 1u : 0u;
+    }
+  });
+  return found;
+}
+
 }  // namespace dfpbf

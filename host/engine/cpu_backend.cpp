@@ -88,27 +88,51 @@ ParticleFault CpuBackend::build_neighbourhoods() {
   for (std::vector<float>& sum : dfsph_sum_)
     if (!sum.empty()) reorder(sum, scratch_float_);
 
+  build_rows();
+  return ParticleFault{};
+}
+
+// The rows in blocks of kRowBlock particles: the block's count keeps each particle's hits in a
+// scratch row (grid_phases.cuh, RowScratch), the block's offsets follow from its counts, and the
+// fill copies the scratch rows into place. Blocks keep the scratch small at any particle count;
+// the rows are the same entries in the same order as one walk a particle.
+void CpuBackend::build_rows() {
   const uint32_t n = fluid_count();
   const GridView fluid{config_.grid, xp_.data(), fluid_grid_.cell_start().data()};
   const GridView boundary{config_.grid, boundary_.x.data(), boundary_.cell_start.data()};
   const float h2 = config_.kernel.h2;
   fluid_offsets_.resize(n + 1);
   boundary_offsets_.resize(n + 1);
-  parallel_for_lanes(n + 1,
-                     CountNeighboursPhase{fluid, boundary, n, h2, fluid_offsets_.data(), boundary_offsets_.data()});
-  for (auto* offsets : {&fluid_offsets_, &boundary_offsets_}) {
-    uint32_t total = 0;
-    for (uint32_t& o : *offsets) {
-      const uint32_t c = o;
-      o = total;
-      total += c;
+  const uint32_t block = n < kRowBlock ? n : kRowBlock;
+  row_scratch_fluid_.resize(std::size_t{block} * kRowScratchFluid);
+  row_scratch_boundary_.resize(std::size_t{block} * kRowScratchBoundary);
+  uint32_t fluid_total = 0, boundary_total = 0;
+  for (uint32_t first = 0; first < n; first += block) {
+    const uint32_t count = n - first < block ? n - first : block;
+    const RowScratch scratch{row_scratch_fluid_.data(), row_scratch_boundary_.data(), kRowScratchFluid,
+                             kRowScratchBoundary};
+    uint32_t* const fo = fluid_offsets_.data() + first;
+    uint32_t* const bo = boundary_offsets_.data() + first;
+    parallel_for_lanes(count, CountNeighboursPhase{fluid, boundary, n, h2, fo, bo, scratch, first});
+    for (uint32_t k = 0; k < count; ++k) {
+      const uint32_t f = fo[k], b = bo[k];
+      fo[k] = fluid_total;
+      bo[k] = boundary_total;
+      fluid_total += f;
+      boundary_total += b;
     }
+    fluid_offsets_[first + count] = fluid_total;
+    boundary_offsets_[first + count] = boundary_total;
+    if (fluid_indices_.size() < fluid_total) fluid_indices_.resize(fluid_total);
+    if (boundary_indices_.size() < boundary_total) boundary_indices_.resize(boundary_total);
+    parallel_for_lanes(count, FillNeighboursPhase{fluid, boundary, h2, fluid_offsets_.data(), fluid_indices_.data(),
+                                                  boundary_offsets_.data(), boundary_indices_.data(), scratch,
+                                                  first});
   }
-  fluid_indices_.resize(fluid_offsets_[n]);
-  boundary_indices_.resize(boundary_offsets_[n]);
-  parallel_for_lanes(n, FillNeighboursPhase{fluid, boundary, h2, fluid_offsets_.data(), fluid_indices_.data(),
-                                            boundary_offsets_.data(), boundary_indices_.data()});
-  return ParticleFault{};
+  fluid_offsets_[n] = fluid_total;
+  boundary_offsets_[n] = boundary_total;
+  fluid_indices_.resize(fluid_total);
+  boundary_indices_.resize(boundary_total);
 }
 
 void CpuBackend::compute_alpha(float epsilon) {

@@ -27,6 +27,7 @@ class CpuBackend final : public Backend {
 
   void predict(float dt) override;
   ParticleFault build_neighbourhoods() override;
+  void build_rows();
   void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
   double coarse_density_correction() override;
@@ -130,6 +131,10 @@ class CpuBackend final : public Backend {
   std::vector<BodyPose> poses_;  // by body id, as set_body_poses last gave them (the body clamp's)
   // Neighbour sets of the step (compressed rows).
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
+  // The count phase's scratch rows (grid_phases.cuh, RowScratch): a row longer than its capacity
+  // is walked again by the fill, so these only set the speed.
+  static constexpr uint32_t kRowScratchFluid = 48, kRowScratchBoundary = 64, kRowBlock = 16384;
+  std::vector<uint32_t> row_scratch_fluid_, row_scratch_boundary_;
 
   // The trust region's shortened corrections since the last report, and the lowest grid index
   // among them (grid order changes only between steps, so it names one particle).
