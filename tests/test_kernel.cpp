@@ -74,6 +74,32 @@ TEST_P(KernelProperties, NonNegativeCompactAndGradientPointsInward) {
 }
 
 // Only the cubic spline: Spiky is not the gradient of Poly6, by design of Mueller et al. 2003.
+// alpha_and_density() takes W and its gradient from one square root; the densities it forms
+// must be the same bits as density_ratio()'s, so both values must be w()'s and grad()'s exactly.
+TEST_P(KernelProperties, WAndGradIsTheSameBitsAsWAndGrad) {
+  const SphKernel k = make_sph_kernel(GetParam().type, 0.1f);
+  uint32_t state = 12345u;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<float>(state >> 8) / 16777216.0f) * 0.24f - 0.12f;  // past the support too
+  };
+  int inside = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Vec3 x = n == 0 ? Vec3{0.0f, 0.0f, 0.0f} : Vec3{next(), next(), next()};
+    const float r2 = length_squared(x);
+    float w;
+    Vec3 g;
+    k.w_and_grad(x, r2, w, g);
+    const Vec3 want = k.grad(x, r2);
+    ASSERT_EQ(w, k.w(r2)) << "at r2 = " << r2;
+    ASSERT_EQ(g.x, want.x);
+    ASSERT_EQ(g.y, want.y);
+    ASSERT_EQ(g.z, want.z);
+    inside += r2 < k.h2 ? 1 : 0;
+  }
+  EXPECT_GT(inside, 1000);
+}
+
 TEST(EngineKernel, CubicGradientMatchesFiniteDifferenceOfW) {
   const float h = 0.1f;
   const SphKernel k = make_sph_kernel(KernelType::cubic, h);

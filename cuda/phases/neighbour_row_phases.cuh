@@ -30,6 +30,22 @@ struct AlphaPhase {
   }
 };
 
+// Step 3 with the densities at the same positions (the CPU's first density iteration takes
+// them instead of walking the rows again: LambdaFromDensityPhase).
+struct AlphaDensityPhase {
+  Neighbourhood nb;
+  float epsilon;
+  float* alpha;
+  float* density;
+  template <class Lanes>
+  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
+    const AlphaAndDensity a = alpha_and_density(i, nb, epsilon, lanes);
+    if (!writes) return;
+    alpha[i] = a.alpha;
+    density[i] = a.density;
+  }
+};
+
 // Algorithm A1 lines 4-7: the density (eq. 5), C_i, and lambda_i (eq. 11, with the warm start's
 // carried share where `carried` is set); returns max(C_i, 0) for the mean and rho_i for the
 // largest density.
@@ -49,6 +65,10 @@ struct DensityLambdaPhase {
     const float a = recompute_alpha ? alpha_factor(i, nb, epsilon, lanes) : 0.0f;
     if (!writes) return kNoValue;
     if (recompute_alpha) alpha[i] = a;
+    return from_density(i, rho);
+  }
+  // Lines 5-7 from rho_i (alpha[i] already set).
+  DFPBF_HD PhaseValue from_density(uint32_t i, float rho) const {
     const float c = rho - 1.0f;
     density[i] = rho;
     float l;
@@ -63,6 +83,13 @@ struct DensityLambdaPhase {
     lambda[i] = l;
     return PhaseValue{c > 0.0f ? c : 0.0f, rho};
   }
+};
+
+// The first density iteration where density[i] already holds rho_i at the current positions
+// (AlphaDensityPhase, and nothing moved since): DensityLambdaPhase without its walk.
+struct LambdaFromDensityPhase {
+  DensityLambdaPhase phase;  // recompute_alpha false
+  DFPBF_HD PhaseValue operator()(uint32_t i) const { return phase.from_density(i, phase.density[i]); }
 };
 
 // Eq. (12), or eq. (20) with lambda^v: every correction from the same positions (Jacobi).

@@ -46,6 +46,44 @@ DFPBF_HD inline float alpha_factor(uint32_t i, const Neighbourhood& nb, float ep
   return -1.0f / (length_squared(sum) + nb.volume * nb.volume * lanes.sum(squares) + epsilon);
 }
 
+// alpha_i (eq. 11) and rho_i / rho0 (eq. 5) from one walk of the rows, for the step's first
+// density iteration at the same positions: each sum is formed exactly as alpha_factor() and
+// density_ratio() form it (the same terms in the same order), so the bits are theirs.
+struct AlphaAndDensity {
+  float alpha;
+  float density;
+};
+
+template <class Lanes = SingleLane>
+DFPBF_HD inline AlphaAndDensity alpha_and_density(uint32_t i, const Neighbourhood& nb, float epsilon,
+                                                  const Lanes& lanes = Lanes{}) {
+  const Vec3 xi = nb.x[i];
+  Vec3 fluid_sum{0.0f, 0.0f, 0.0f};
+  float squares = 0.0f, fluid_w = 0.0f;
+  for_each_neighbour(nb.fluid, i, lanes, [&](uint32_t j) {
+    const Vec3 xij = xi - nb.x[j];
+    float w;
+    Vec3 g;
+    nb.kernel.w_and_grad(xij, length_squared(xij), w, g);
+    fluid_w += w;
+    fluid_sum += g;
+    squares += length_squared(g);
+  });
+  Vec3 boundary_sum{0.0f, 0.0f, 0.0f};
+  float boundary_w = 0.0f;
+  for_each_neighbour(nb.boundary, i, lanes, [&](uint32_t b) {
+    const Vec3 xib = xi - nb.boundary_x[b];
+    float w;
+    Vec3 g;
+    nb.kernel.w_and_grad(xib, length_squared(xib), w, g);
+    boundary_w += nb.boundary_volume[b] * w;
+    boundary_sum += nb.boundary_volume[b] * g;
+  });
+  const Vec3 sum = nb.volume * lanes.sum(fluid_sum) + lanes.sum(boundary_sum);
+  const float alpha = -1.0f / (length_squared(sum) + nb.volume * nb.volume * lanes.sum(squares) + epsilon);
+  return AlphaAndDensity{alpha, nb.volume * (nb.kernel.w(0.0f) + lanes.sum(fluid_w)) + lanes.sum(boundary_w)};
+}
+
 // lambda_i = C_i alpha_i (eq. 11). The inequality constraint of DFPBF (C_i <= 0, eq. 7) acts only
 // on compressed particles; PBF's equality constraint acts on every particle.
 DFPBF_HD inline float constraint_lambda(float c, float alpha, bool inequality) {

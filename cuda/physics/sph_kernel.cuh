@@ -46,6 +46,30 @@ struct SphKernel {
     }
     return dw_dr_over_r * x;
   }
+
+  // w(r2) and grad(x, r2) with one square root: the same expressions, so the same bits as the
+  // two calls (for a walk that needs both, alpha_and_density()).
+  DFPBF_HD void w_and_grad(Vec3 x, float r2, float& w_out, Vec3& grad_out) const {
+    w_out = 0.0f;
+    grad_out = Vec3{0.0f, 0.0f, 0.0f};
+    if (r2 >= h2) return;
+    if (type != KernelType::cubic) {
+      w_out = w(r2);
+      grad_out = grad(x, r2);
+      return;
+    }
+    const float r = sqrtf(r2);
+    const float q = r * inv_h;
+    if (q <= 0.5f) {
+      w_out = w_coeff * (6.0f * q * q * (q - 1.0f) + 1.0f);
+    } else {
+      const float t = 1.0f - q;
+      w_out = w_coeff * 2.0f * t * t * t;
+    }
+    if (r2 <= 1e-20f * h2) return;
+    const float dwdq = q <= 0.5f ? q * (3.0f * q - 2.0f) : -(1.0f - q) * (1.0f - q);
+    grad_out = (grad_coeff * dwdq / r) * x;
+  }
 };
 
 inline SphKernel make_sph_kernel(KernelType type, float h) {

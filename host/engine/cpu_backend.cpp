@@ -58,6 +58,7 @@ Neighbourhood CpuBackend::neighbourhood() const {
 }
 
 void CpuBackend::predict(float dt) {
+  density_current_ = false;
   parallel_for(fluid_count(), PredictPhase{v_.data(), x_.data(), xp_.data(), config_.gravity, dt, config_.clamp});
 }
 
@@ -80,6 +81,7 @@ void CpuBackend::reorder(std::vector<T>& a, std::vector<T>& scratch) {
 
 // The rows are filled in the grid's scan order, so they do not depend on the number of threads.
 ParticleFault CpuBackend::build_neighbourhoods() {
+  density_current_ = false;
   const long outside = fluid_grid_.sort(config_.grid, xp_);
   if (outside >= 0) return fault_at(static_cast<uint32_t>(outside), xp_);
   for (auto* a : {&x_, &xp_, &v_}) reorder(*a, scratch_vec_);
@@ -135,8 +137,11 @@ void CpuBackend::build_rows() {
   boundary_indices_.resize(boundary_total);
 }
 
+// With the densities at x* in the same walk: the first density iteration (or the coarse
+// correction) takes them while nothing has moved (density_current_).
 void CpuBackend::compute_alpha(float epsilon) {
-  parallel_for_lanes(fluid_count(), AlphaPhase{neighbourhood(), epsilon, alpha_.data()});
+  parallel_for_lanes(fluid_count(), AlphaDensityPhase{neighbourhood(), epsilon, alpha_.data(), density_.data()});
+  density_current_ = true;
 }
 
 void CpuBackend::start_density_solve(float omega) {
@@ -152,14 +157,17 @@ double CpuBackend::coarse_density_correction() {
   const float h = config_.grid.cell_size;
   const CoarseGrid grid{config_.grid, fluid_grid_.cell_start().data(), boundary_.cell_start.data(),
                         boundary_.body.data(), config_.container_min, config_.container_max, h * h * h / config_.fluid_volume};
-  const CoarseCorrectionInput in{grid, neighbourhood(), fluid_count(), config_.coarse_sweeps, config_.coarse_omega,
-                                 config_.clamp, config_.max_correction};
-  return coarse_.apply(in, xp_.data(), density_.data(), delta_.data(), bound_count_, bound_first_);
+  const CoarseCorrectionInput in{grid, neighbourhood(), fluid_count(), config_.coarse_sweeps,
+                                 config_.coarse_omega, config_.clamp, config_.max_correction, density_current_};
+  const double scale = coarse_.apply(in, xp_.data(), density_.data(), delta_.data(), bound_count_, bound_first_);
+  density_current_ = scale == 0.0;  // density holds rho at x* before the move; x* moved if scale > 0
+  return scale;
 }
 
 // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13).
 void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr, float omega) {
   const uint32_t n = fluid_count();
+  density_current_ = false;
   parallel_for_lanes(n, CorrectionPhase{neighbourhood(), lambda, scorr, delta_.data()});
   uint32_t count = 0, first = kNone;
   parallel_for(n, ApplyCorrectionPhase{xp_.data(), delta_.data(), 1.0f + omega, config_.clamp, config_.max_correction,
@@ -171,9 +179,11 @@ void CpuBackend::correct_positions(const float* lambda, TensileCorrection scorr,
 DensityIterationResult CpuBackend::density_iteration(const DensityParams& p) {
   const uint32_t n = fluid_count();
   float* carried = carried_.empty() ? nullptr : carried_.data();
-  const SumMax s = parallel_reduce_lanes(
-      n, DensityLambdaPhase{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(), lambda_.data(),
-                            density_.data(), carried, multiplier_sum_.data()});
+  const DensityLambdaPhase phase{neighbourhood(), p.inequality, p.recompute_alpha, p.epsilon, alpha_.data(),
+                                 lambda_.data(), density_.data(), carried, multiplier_sum_.data()};
+  // The same bits either way: AlphaDensityPhase formed density_ as density_ratio() does.
+  const SumMax s = density_current_ && !p.recompute_alpha ? parallel_reduce(n, LambdaFromDensityPhase{phase})
+                                                          : parallel_reduce_lanes(n, phase);
   const bool chebyshev = config_.chebyshev_rho > 0.0f;
   if (chebyshev) {
     chebyshev_start_.resize(n);

@@ -135,6 +135,8 @@ class CpuBackend final : public Backend {
   // is walked again by the fill, so these only set the speed.
   static constexpr uint32_t kRowScratchFluid = 48, kRowScratchBoundary = 64, kRowBlock = 16384;
   std::vector<uint32_t> row_scratch_fluid_, row_scratch_boundary_;
+  // density_ holds rho / rho0 at the current x* (compute_alpha() formed it, nothing moved since).
+  bool density_current_ = false;
 
   // The trust region's shortened corrections since the last report, and the lowest grid index
   // among them (grid order changes only between steps, so it names one particle).

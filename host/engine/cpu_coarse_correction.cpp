@@ -15,7 +15,7 @@ double CpuCoarseCorrection::apply(const CoarseCorrectionInput& in, Vec3* xp, flo
   if (pressure_.size() != cells) pressure_.assign(cells, 0.0f);
   type_.resize(cells);
   change_.resize(n);
-  parallel_for_lanes(n, DensityRatioPhase{in.nb, density});
+  if (!in.density_current) parallel_for_lanes(n, DensityRatioPhase{in.nb, density});
   CoarseGrid grid = in.grid;
   grid.x = xp;
   grid.fill = fill_.data();

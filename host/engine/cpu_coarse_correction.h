@@ -19,12 +19,13 @@ struct CoarseCorrectionInput {
   float omega;
   ContainerClamp clamp;
   float max_correction;   // the trust region, as for every correction
+  bool density_current;   // density already holds rho / rho0 at x*: no walk to form it
 };
 
 class CpuCoarseCorrection {
  public:
   // Moves x* (nb.x, which must be writable: xp) and writes each particle's rho / rho0 before
-  // the move into density. Returns the move's scale, and adds the trust region's shortened
+  // the move into density (or takes it from there: in.density_current). Returns the move's scale, and adds the trust region's shortened
   // corrections to bound_count.
   double apply(const CoarseCorrectionInput& in, Vec3* xp, float* density, Vec3* delta, uint32_t& bound_count,
                uint32_t& bound_first);
