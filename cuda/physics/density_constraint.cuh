@@ -8,6 +8,7 @@
 #include "cuda/physics/neighbourhood.cuh"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace dfpbf {
 
@@ -139,6 +140,12 @@ DFPBF_HD inline Vec3 constraint_correction(uint32_t i, const Neighbourhood& nb, 
     const float r2 = length_squared(xij);
     float coeff = li + lambda[j];
     if (scorr.k > 0.0f) coeff -= scorr.k * powf(nb.kernel.w(r2) * scorr.inv_w_dq, scorr.n);
+    // With the inequality most multipliers are 0, and so is the term: adding 0 * grad W (a signed
+    // zero) leaves the sum's bits as they are, so one thread skips the gradient's square root and
+    // division. (Lanes keep the plain loop: a branch there would split the group.)
+    if constexpr (std::is_same_v<Lanes, SingleLane>) {
+      if (coeff == 0.0f) return;
+    }
     fluid += coeff * nb.kernel.grad(xij, r2);
   });
   // lambda_i is the same for the whole lane group, so the branch is too.
