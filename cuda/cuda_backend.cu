@@ -226,7 +226,7 @@ class CudaBackend final : public Backend {
   }
 
   void compute_density_and_alpha(float epsilon) override {
-    launch_.each_lanes(n_, DfsphFactorPhase{neighbourhood(), epsilon, density_.data(), alpha_.data()}, "dfsph_factor");
+    launch_.each_lanes(n_, AlphaDensityPhase{neighbourhood(), epsilon, alpha_.data(), density_.data()}, "dfsph_factor");
   }
   void accelerate(float dt) override { launch_.each(n_, AcceleratePhase{v_.data(), config_.gravity, dt}, "accelerate"); }
   void advect(float dt) override {

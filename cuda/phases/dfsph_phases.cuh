@@ -19,22 +19,6 @@
 
 namespace dfpbf {
 
-// [BK17] Algorithm 1 after the neighbour search: rho_i / rho0 and the factor of eq. (11).
-struct DfsphFactorPhase {
-  Neighbourhood nb;
-  float epsilon;
-  float* density;
-  float* alpha;
-  template <class Lanes>
-  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
-    const float rho = density_ratio(i, nb, lanes);
-    const float a = alpha_factor(i, nb, epsilon, lanes);
-    if (!writes) return;
-    density[i] = rho;
-    alpha[i] = a;
-  }
-};
-
 // The start of a solve: the warm start's multiplier into lambda (its correction is applied next,
 // as an iteration's would be), and the solve's sum starts from it. `density` set: the density
 // solver (a particle is carried where it is predicted compressed); null: the divergence solver

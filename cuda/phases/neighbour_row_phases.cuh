@@ -31,7 +31,8 @@ struct AlphaPhase {
 };
 
 // Step 3 with the densities at the same positions (the CPU's first density iteration takes
-// them instead of walking the rows again: LambdaFromDensityPhase).
+// them instead of walking the rows again: LambdaFromDensityPhase); also DFSPH's factor ([BK17]
+// Algorithm 1 after the neighbour search).
 struct AlphaDensityPhase {
   Neighbourhood nb;
   float epsilon;

@@ -241,7 +241,8 @@ double CpuBackend::velocity_iteration(float dt, float omega) {
 }
 
 void CpuBackend::compute_density_and_alpha(float epsilon) {
-  parallel_for_lanes(fluid_count(), DfsphFactorPhase{neighbourhood(), epsilon, density_.data(), alpha_.data()});
+  // [BK17] Algorithm 1 after the neighbour search (one walk for both, as step 3 of DFPBF).
+  parallel_for_lanes(fluid_count(), AlphaDensityPhase{neighbourhood(), epsilon, alpha_.data(), density_.data()});
 }
 
 void CpuBackend::accelerate(float dt) {
