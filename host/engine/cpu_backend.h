@@ -27,7 +27,6 @@ class CpuBackend final : public Backend {
 
   void predict(float dt) override;
   ParticleFault build_neighbourhoods() override;
-  void build_rows();
   void compute_alpha(float epsilon) override;
   void start_density_solve(float omega) override;
   double coarse_density_correction() override;
@@ -92,6 +91,7 @@ class CpuBackend final : public Backend {
 
  private:
   Neighbourhood neighbourhood() const;
+  void build_rows();  // the neighbour rows of build_neighbourhoods(), in blocks
   CpuDiffuse diffuse_;
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega);
   ParticleFault fault_at(uint32_t k, const std::vector<Vec3>& positions) const;

@@ -25,8 +25,8 @@ struct CoarseCorrectionInput {
 class CpuCoarseCorrection {
  public:
   // Moves x* (nb.x, which must be writable: xp) and writes each particle's rho / rho0 before
-  // the move into density (or takes it from there: in.density_current). Returns the move's scale, and adds the trust region's shortened
-  // corrections to bound_count.
+  // the move into density (or takes it from there: in.density_current). Returns the move's
+  // scale, and adds the trust region's shortened corrections to bound_count.
   double apply(const CoarseCorrectionInput& in, Vec3* xp, float* density, Vec3* delta, uint32_t& bound_count,
                uint32_t& bound_first);
 
