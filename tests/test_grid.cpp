@@ -27,6 +27,14 @@ EngineConfig grid_config(Vec3 lo, Vec3 hi, float h) {
 
 using PairSet = std::set<std::pair<uint32_t, uint32_t>>;
 
+// n points uniform in the box [lo, hi].
+std::vector<Vec3> random_points(std::size_t n, Vec3 lo, Vec3 hi, std::mt19937& rng) {
+  std::uniform_real_distribution<float> ux(lo.x, hi.x), uy(lo.y, hi.y), uz(lo.z, hi.z);
+  std::vector<Vec3> out(n);
+  for (auto& p : out) p = Vec3{ux(rng), uy(rng), uz(rng)};
+  return out;
+}
+
 void expect_neighbours_equal_brute_force(const std::vector<Vec3>& fluid, const std::vector<Vec3>& boundary,
                                          Vec3 lo, Vec3 hi, float h) {
   CpuBackend b(grid_config(lo, hi, h), fluid, std::vector<Vec3>(fluid.size(), Vec3{0, 0, 0}), boundary);
@@ -81,10 +89,8 @@ TEST(EngineGrid, RandomPointsWithNegativeCoordinatesMatchBruteForce) {
   const Vec3 lo{-0.73f, -0.41f, -0.22f}, hi{0.37f, 0.29f, 0.18f};
   std::mt19937 rng(12345);
   for (int round = 0; round < 3; ++round) {
-    std::uniform_real_distribution<float> ux(lo.x, hi.x), uy(lo.y, hi.y), uz(lo.z, hi.z);
-    std::vector<Vec3> fluid(1500), boundary(600);
-    for (auto& p : fluid) p = Vec3{ux(rng), uy(rng), uz(rng)};
-    for (auto& p : boundary) p = Vec3{ux(rng), uy(rng), uz(rng)};
+    const std::vector<Vec3> fluid = random_points(1500, lo, hi, rng);
+    const std::vector<Vec3> boundary = random_points(600, lo, hi, rng);
     expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
   }
 }
@@ -95,10 +101,9 @@ TEST(EngineGrid, RowsLongerThanTheCountsScratchMatchBruteForce) {
   const float h = 0.1f;
   const Vec3 lo{0, 0, 0}, hi{0.4f, 0.4f, 0.4f};
   std::mt19937 rng(99);
-  std::uniform_real_distribution<float> u(0.17f, 0.23f);  // a cluster well inside h of itself
-  std::vector<Vec3> fluid(300), boundary(200);
-  for (auto& p : fluid) p = Vec3{u(rng), u(rng), u(rng)};
-  for (auto& p : boundary) p = Vec3{u(rng), u(rng), u(rng)};
+  const Vec3 c0{0.17f, 0.17f, 0.17f}, c1{0.23f, 0.23f, 0.23f};  // a cluster well inside h of itself
+  const std::vector<Vec3> fluid = random_points(300, c0, c1, rng);
+  const std::vector<Vec3> boundary = random_points(200, c0, c1, rng);
   expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
 }
 
@@ -107,10 +112,8 @@ TEST(EngineGrid, MoreParticlesThanOneRowBlockMatchBruteForce) {
   const float h = 0.05f;
   const Vec3 lo{0, 0, 0}, hi{1.0f, 0.6f, 0.5f};
   std::mt19937 rng(2024);
-  std::uniform_real_distribution<float> ux(lo.x, hi.x), uy(lo.y, hi.y), uz(lo.z, hi.z);
-  std::vector<Vec3> fluid(20000), boundary(3000);
-  for (auto& p : fluid) p = Vec3{ux(rng), uy(rng), uz(rng)};
-  for (auto& p : boundary) p = Vec3{ux(rng), uy(rng), uz(rng)};
+  const std::vector<Vec3> fluid = random_points(20000, lo, hi, rng);
+  const std::vector<Vec3> boundary = random_points(3000, lo, hi, rng);
   expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
 }
 
