@@ -109,7 +109,8 @@ if(DFPBF_HAVE_CUDA)
                                     cuda/rigid_boundary_device.cu
                                     cuda/body_surfaces_device.cu cuda/dfsph_device.cu
                                     cuda/diffuse_device.cu cuda/cuda_backend_memory.cu
-                                    cuda/bare_neighbour_timing.cu cuda/coarse_correction_device.cu)
+                                    cuda/bare_neighbour_timing.cu cuda/coarse_correction_device.cu
+                                    cuda/kernel_timer.cu)
   target_compile_options(dfpbf_engine PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo --expt-relaxed-constexpr>)
   if(DFPBF_CUDA_DEBUG)
     target_compile_definitions(dfpbf_engine PRIVATE DFPBF_CUDA_DEBUG=1)

@@ -64,6 +64,7 @@ void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positio
   DFPBF_CUDA_CHECK(cudaMemsetAsync(cell_start_.data(), 0, (cells_ + 1) * sizeof(uint32_t), stream));
   DFPBF_CUDA_CHECK(cudaMemsetAsync(outside_index, 0xff, sizeof(uint32_t), stream));
   if (n > 0) {
+    const TimedRegion timed(timer_, "sort_keys");
     cell_keys_kernel<<<blocks_for(n), kThreads, 0, stream>>>(geometry, positions, n, keys_.data(), rank_.data(),
                                                              cell_start_.data(), outside_index);
     DFPBF_CUDA_LAUNCHED("cell_keys_kernel");
@@ -73,13 +74,20 @@ void CountingSortGridGpu::sort(const GridGeometry& geometry, const Vec3* positio
   DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, temp, cell_start_.data(), cell_start_.data(),
                                                  static_cast<int>(cells_ + 1), stream));
   if (temp > scan_temp_.size()) scan_temp_.grow(temp);
-  DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, cell_start_.data(), cell_start_.data(),
-                                                 static_cast<int>(cells_ + 1), stream));
+  {
+    const TimedRegion timed(timer_, "sort_scan");
+    DFPBF_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scan_temp_.data(), temp, cell_start_.data(), cell_start_.data(),
+                                                   static_cast<int>(cells_ + 1), stream));
+  }
   if (n > 0) {
-    scatter_kernel<<<blocks_for(n), kThreads, 0, stream>>>(keys_.data(), rank_.data(), cell_start_.data(), n, cells_,
-                                                           permutation_.data());
-    DFPBF_CUDA_LAUNCHED("scatter_kernel");
+    {
+      const TimedRegion timed(timer_, "sort_scatter");
+      scatter_kernel<<<blocks_for(n), kThreads, 0, stream>>>(keys_.data(), rank_.data(), cell_start_.data(), n,
+                                                             cells_, permutation_.data());
+      DFPBF_CUDA_LAUNCHED("scatter_kernel");
+    }
     if (deterministic_) {
+      const TimedRegion timed(timer_, "sort_order");
       order_cells_kernel<<<blocks_for(cells_), kThreads, 0, stream>>>(cell_start_.data(), cells_,
                                                                       permutation_.data());
       DFPBF_CUDA_LAUNCHED("order_cells_kernel");

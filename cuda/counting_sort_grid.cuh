@@ -5,6 +5,7 @@
 #pragma once
 
 #include "cuda/core/device_buffer.cuh"
+#include "cuda/kernel_timer.cuh"
 #include "cuda/physics/grid_cell.cuh"
 
 #include <cstdint>
@@ -22,6 +23,8 @@ class CountingSortGridGpu {
   // Off: skip the per-cell ordering (faster, but runs no longer repeat bit for bit); for
   // measuring what determinism costs.
   void set_deterministic(bool on) { deterministic_ = on; }
+  // Times its four parts as regions sort_keys, sort_scan, sort_scatter, sort_order (null: none).
+  void set_timer(KernelTimer* timer) { timer_ = timer; }
 
   const uint32_t* permutation() const { return permutation_.data(); }  // sorted slot -> old index
   const uint32_t* cell_start() const { return cell_start_.data(); }    // cell_count() + 1 entries
@@ -32,6 +35,7 @@ class CountingSortGridGpu {
   DeviceBuffer<unsigned char> scan_temp_;
   uint32_t cells_ = 0;
   bool deterministic_ = true;
+  KernelTimer* timer_ = nullptr;
 };
 
 }  // namespace dfpbf

@@ -17,6 +17,7 @@
 #include "cuda/device_solver.cuh"
 #include "cuda/dfsph_device.cuh"
 #include "cuda/diffuse_device.cuh"
+#include "cuda/kernel_timer.cuh"
 #include "cuda/launch_per_particle.cuh"
 #include "cuda/ordered_reduction.cuh"
 #include "cuda/phases/body_clamp_phase.cuh"
@@ -51,13 +52,15 @@ class CudaBackend final : public Backend {
     cudaDeviceProp prop{};
     DFPBF_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
     device_name_ = prop.name;
-    check_fits(boundary.x.size());
+    check_cuda_backend_fits(config_, n_, boundary.x.size(), device_name_);
     DFPBF_CUDA_CHECK(cudaStreamCreate(&stream_));
     for (auto& e : begin_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
     for (auto& e : end_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
     DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&reduced_, cudaEventDisableTiming));
     DFPBF_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), sizeof(HostScalars)));
-    launch_ = ParticleLauncher(stream_, lanes_);
+    if (tuning.kernel_times) timer_ = std::make_unique<KernelTimer>(stream_);
+    launch_ = ParticleLauncher(stream_, lanes_, timer_.get());
+    grid_.set_timer(timer_.get());
     solver_ = std::make_unique<DeviceSolver>(stream_, &host_->control);
     set_boundary(boundary);
     allocate_fluid(fluid);
@@ -67,6 +70,7 @@ class CudaBackend final : public Backend {
     // Nothing to report from a destructor; the calls cannot fail for valid handles.
     cudaStreamSynchronize(stream_);
     solver_.reset();
+    timer_.reset();
     for (auto& e : begin_) cudaEventDestroy(e);
     for (auto& e : end_) cudaEventDestroy(e);
     cudaEventDestroy(reduced_);
@@ -76,7 +80,7 @@ class CudaBackend final : public Backend {
 
   std::string name() const override {
     return "cuda (" + device_name_ + ", " + std::to_string(lanes_) + " threads a particle" +
-           (deterministic_ ? "" : ", not deterministic") + ")";
+           (deterministic_ ? "" : ", not deterministic") + (timer_ ? ", every kernel timed" : "") + ")";
   }
   uint32_t fluid_count() const override { return n_; }
   uint32_t boundary_count() const override { return static_cast<uint32_t>(bx_.size()); }
@@ -130,8 +134,11 @@ class CudaBackend final : public Backend {
     const CountNeighboursPhase count{fluid, boundary, n_, config_.kernel.h2, fluid_offsets_.data(),
                                      boundary_offsets_.data()};
     launch_.each_lanes(n_ + 1, count, "count_neighbours");
-    scan_in_place(fluid_offsets_);
-    scan_in_place(boundary_offsets_);
+    {
+      const TimedRegion timed(timer_.get(), "scan_rows");
+      scan_in_place(fluid_offsets_);
+      scan_in_place(boundary_offsets_);
+    }
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_->fluid_total, fluid_offsets_.data() + n_, sizeof(uint32_t),
                                      cudaMemcpyDeviceToHost, stream_));
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_->boundary_total, boundary_offsets_.data() + n_, sizeof(uint32_t),
@@ -306,6 +313,7 @@ class CudaBackend final : public Backend {
   }
   void phase_end(Phase p) override { DFPBF_CUDA_CHECK(cudaEventRecord(end_[static_cast<int>(p)], stream_)); }
   std::array<double, kPhaseCount> take_phase_times() override;
+  std::vector<KernelTime> take_kernel_times() override { return timer_ ? timer_->take() : std::vector<KernelTime>{}; }
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override {
     copy_back(x_, n_, x, stream_);
@@ -353,7 +361,6 @@ class CudaBackend final : public Backend {
     uint32_t boundary_total;
   };
 
-  void check_fits(std::size_t boundary_particles) const;
   DeviceBoundaryArrays boundary_arrays() { return {&bx_, &bv_, &bvol_, &bbody_, &boundary_cell_start_}; }
   void allocate_fluid(const FluidState& fluid);
   ParticleFault describe_fault(uint32_t slot, DeviceBuffer<Vec3>& positions);
@@ -428,6 +435,7 @@ class CudaBackend final : public Backend {
   std::array<cudaEvent_t, kPhaseCount> begin_{}, end_{};
   std::array<bool, kPhaseCount> recorded_{};
   HostScalars* host_ = nullptr;
+  std::unique_ptr<KernelTimer> timer_;  // DFPBF_CUDA_KERNEL_TIMES=1 only
   ParticleLauncher launch_{nullptr, 4};
   std::unique_ptr<DeviceSolver> solver_;
   CountingSortGridGpu grid_;
@@ -462,20 +470,6 @@ class CudaBackend final : public Backend {
   DeviceBuffer<uint32_t> bound_;  // the trust region's counters (reset_bound_counters)
   uint32_t bound_count_seen_ = 0, bound_first_seen_ = kNone;
 };
-
-void CudaBackend::check_fits(std::size_t boundary_particles) const {  // refuse a run that cannot fit, with the numbers
-  std::size_t free_b = 0, total_b = 0;
-  DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
-  const std::size_t need = cuda_backend_bytes_needed(n_, boundary_particles, config_.grid.cell_count(),
-                                                     config_.warm_start > 0.0f, config_.chebyshev_rho > 0.0f,
-                                                     config_.coarse_sweeps > 0);
-  if (need > free_b) {
-    throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
-                             " MiB of device memory and " + device_name_ + " has " + std::to_string(free_b >> 20) +
-                             " MiB free (" + std::to_string(n_) + " fluid, " + std::to_string(boundary_particles) +
-                             " boundary particles)");
-  }
-}
 
 void CudaBackend::allocate_fluid(const FluidState& fluid) {
   upload(x_, fluid.x, stream_);

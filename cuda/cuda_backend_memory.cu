@@ -1,10 +1,14 @@
-// The CUDA backend's device memory estimate (host/engine/cuda_backend.h), which the scene
-// loader's size checks call before a backend exists.
+// The CUDA backend's device memory estimate (host/engine/cuda_backend.h) and its check against
+// the device's free memory before it allocates anything.
 #include "engine/cuda_backend.h"
 
+#include "cuda/core/cuda_check.cuh"
 #include "cuda/core/vec3.cuh"
 
+#include <cuda_runtime.h>
+
 #include <cstdint>
+#include <stdexcept>
 
 namespace dfpbf {
 
@@ -23,6 +27,20 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
   // pressure, centre value, the fit's two terms and its partial sums (coarse_correction_device.cuh).
   const double per_cell = 2 * sizeof(uint32_t) + (coarse ? sizeof(uint8_t) + 7 * sizeof(float) + 16.0 / 256 : 0.0);
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
+}
+
+void check_cuda_backend_fits(const EngineConfig& config, std::size_t fluid, std::size_t boundary,
+                             const std::string& device_name) {
+  std::size_t free_b = 0, total_b = 0;
+  DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
+  const std::size_t need = cuda_backend_bytes_needed(fluid, boundary, config.grid.cell_count(), config.warm_start > 0.0f,
+                                                     config.chebyshev_rho > 0.0f, config.coarse_sweeps > 0);
+  if (need > free_b) {
+    throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
+                             " MiB of device memory and " + device_name + " has " + std::to_string(free_b >> 20) +
+                             " MiB free (" + std::to_string(fluid) + " fluid, " + std::to_string(boundary) +
+                             " boundary particles)");
+  }
 }
 
 }  // namespace dfpbf

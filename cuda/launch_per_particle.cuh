@@ -9,6 +9,7 @@
 #pragma once
 
 #include "cuda/core/cuda_check.cuh"
+#include "cuda/kernel_timer.cuh"
 #include "cuda/ordered_reduction.cuh"
 #include "cuda/phases/phase_value.cuh"
 #include "cuda/solve_control.cuh"
@@ -69,14 +70,18 @@ __global__ void each_particle_lanes_kernel(Phase phase, uint32_t n, SumMaxD* par
 
 class ParticleLauncher {
  public:
-  ParticleLauncher(cudaStream_t stream, int lanes) : stream_(stream), lanes_(lanes) {}
+  // With a timer, every launch is timed under its name (kernel_timer.cuh).
+  ParticleLauncher(cudaStream_t stream, int lanes, KernelTimer* timer = nullptr)
+      : stream_(stream), lanes_(lanes), timer_(timer) {}
   int lanes() const { return lanes_; }
+  KernelTimer* timer() const { return timer_; }
   // Blocks of a lane launch over n particles: the partial sums it leaves.
   unsigned lane_blocks(uint32_t n) const { return particle_blocks(n * static_cast<uint32_t>(lanes_)); }
 
   template <class Phase>
   void each(uint32_t n, const Phase& phase, const char* name, SolveGate gate = {}) const {
     if (n == 0) return;
+    const TimedRegion timed(timer_, name);
     each_particle_kernel<<<particle_blocks(n), kParticleThreads, 0, stream_>>>(phase, n, gate);
     checked(name);
   }
@@ -84,6 +89,7 @@ class ParticleLauncher {
   template <class Phase>
   void each_reduced(uint32_t n, const Phase& phase, SumMaxD* partial, const char* name, SolveGate gate = {}) const {
     if (n == 0) return;
+    const TimedRegion timed(timer_, name);
     each_particle_reduced_kernel<<<particle_blocks(n), kParticleThreads, 0, stream_>>>(phase, n, partial, gate);
     checked(name);
   }
@@ -93,6 +99,7 @@ class ParticleLauncher {
   void each_lanes(uint32_t n, const Phase& phase, const char* name, SumMaxD* partial = nullptr,
                   SolveGate gate = {}) const {
     if (n == 0) return;
+    const TimedRegion timed(timer_, name);
     switch (lanes_) {
       case 1: launch_lanes<1>(n, phase, partial, gate); break;
       case 2: launch_lanes<2>(n, phase, partial, gate); break;
@@ -115,6 +122,7 @@ class ParticleLauncher {
 
   cudaStream_t stream_;
   int lanes_;
+  KernelTimer* timer_;
 };
 
 }  // namespace dfpbf

@@ -299,6 +299,58 @@ TEST(Cuda, RunsRepeatBitForBit) {
   EXPECT_EQ(0, std::memcmp(runs[0].v.data(), runs[1].v.data(), runs[0].v.size() * sizeof(Vec3)));
 }
 
+// DFPBF_CUDA_KERNEL_TIMES=1 (cuda/kernel_timer.cuh) times the launches without changing what
+// they compute; the times name the step's kernels, each launched as often as the step does it,
+// and together they fit within the steps' wall time.
+TEST(Cuda, KernelTimesLeaveTheBitsAndFitWithinTheSteps) {
+  REQUIRE_GPU();
+  Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");
+  const InitialState st = sample_scene(scene);
+  constexpr int kSteps = 30;
+  State runs[2];
+  std::vector<KernelTime> times;
+  double wall_ms = 0.0;
+  long density_iterations = 0;
+  for (int timed = 0; timed < 2; ++timed) {
+    if (timed) setenv("DFPBF_CUDA_KERNEL_TIMES", "1", 1);
+    Simulation sim(scene, test::make_gpu(scene, st));
+    unsetenv("DFPBF_CUDA_KERNEL_TIMES");
+    for (int step = 0; step < kSteps; ++step) {
+      const StepReport r = sim.step();
+      if (timed) wall_ms += r.ms_total, density_iterations += r.density_iterations;
+    }
+    if (timed) times = sim.backend().take_kernel_times();
+    else EXPECT_TRUE(sim.backend().take_kernel_times().empty());
+    runs[timed] = state_of(sim.backend());
+  }
+  ASSERT_EQ(runs[0].id, runs[1].id);
+  EXPECT_EQ(0, std::memcmp(runs[0].x.data(), runs[1].x.data(), runs[0].x.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(runs[0].v.data(), runs[1].v.data(), runs[0].v.size() * sizeof(Vec3)));
+  auto find = [&](const std::string& name) -> const KernelTime* {
+    for (const KernelTime& k : times)
+      if (k.name == name) return &k;
+    return nullptr;
+  };
+  // Once a step (or a sub-step, where the step is split).
+  const KernelTime* sort = find("sort_keys");
+  ASSERT_NE(sort, nullptr);
+  EXPECT_GE(sort->launches, kSteps);
+  for (const char* once : {"sort_scan", "sort_scatter", "sort_order", "count_neighbours", "scan_rows",
+                           "fill_neighbours", "alpha"}) {
+    const KernelTime* k = find(once);
+    ASSERT_NE(k, nullptr) << once;
+    EXPECT_EQ(k->launches, sort->launches) << once;
+    EXPECT_GT(k->ms, 0.0) << once;
+  }
+  // Launched for every iteration run (the batches also launch gated ones, which return at once).
+  const KernelTime* lambda = find("density_lambda");
+  ASSERT_NE(lambda, nullptr);
+  EXPECT_GE(lambda->launches, density_iterations);
+  double sum = 0.0;
+  for (const KernelTime& k : times) sum += k.ms;
+  EXPECT_LT(sum, wall_ms) << "the kernels' times add up to more than the steps took";
+}
+
 TEST(Cuda, EscapingParticleIsReportedWithStepAndId) {
   REQUIRE_GPU();
   Scene scene = test::box_scene({1.2, 0.3, 0.8}, {0, 0, 0}, {0.45, 0.3, 0.48}, 0.015, "rdfpbf");

@@ -9,9 +9,9 @@
 namespace dfpbf {
 namespace {
 
-std::string message_of(const char* lanes, const char* deterministic) {
+std::string message_of(const char* lanes, const char* deterministic, const char* kernel_times = nullptr) {
   try {
-    cuda_tuning_from(lanes, deterministic);
+    cuda_tuning_from(lanes, deterministic, kernel_times);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -20,9 +20,10 @@ std::string message_of(const char* lanes, const char* deterministic) {
 
 TEST(CudaTuning, UnsetMeansTheDefaults) {
   for (const char* unset : {static_cast<const char*>(nullptr), ""}) {
-    const CudaTuning t = cuda_tuning_from(unset, unset);
+    const CudaTuning t = cuda_tuning_from(unset, unset, unset);
     EXPECT_EQ(t.lanes, 4);
     EXPECT_TRUE(t.deterministic);
+    EXPECT_FALSE(t.kernel_times);
   }
 }
 
@@ -35,6 +36,12 @@ TEST(CudaTuning, DeterminismCanBeSwitchedOffAndOn) {
   EXPECT_TRUE(cuda_tuning_from(nullptr, "1").deterministic);
 }
 
+TEST(CudaTuning, KernelTimesCanBeSwitchedOnAndOff) {
+  EXPECT_TRUE(cuda_tuning_from(nullptr, nullptr, "1").kernel_times);
+  EXPECT_FALSE(cuda_tuning_from(nullptr, nullptr, "0").kernel_times);
+  EXPECT_TRUE(cuda_tuning_from(nullptr, nullptr, "1").deterministic);  // the others untouched
+}
+
 TEST(CudaTuning, BadValuesNameTheVariableTheChoicesAndTheValue) {
   for (const char* bad : {"3", "32", "0", "four", " 4", "4x"}) {
     const std::string m = message_of(bad, nullptr);
@@ -45,6 +52,12 @@ TEST(CudaTuning, BadValuesNameTheVariableTheChoicesAndTheValue) {
   for (const char* bad : {"2", "yes", "off", "00"}) {
     const std::string m = message_of(nullptr, bad);
     EXPECT_NE(m.find("DFPBF_CUDA_DETERMINISTIC"), std::string::npos) << bad;
+    EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
+  }
+  for (const char* bad : {"2", "yes", "on", "01"}) {
+    const std::string m = message_of(nullptr, nullptr, bad);
+    EXPECT_NE(m.find("DFPBF_CUDA_KERNEL_TIMES"), std::string::npos) << bad;
+    EXPECT_NE(m.find("expected 0"), std::string::npos) << m;
     EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
   }
 }

@@ -7,8 +7,8 @@
 #   (default: build test compare sanitize bench scale1m; gputest runs only the GPU tests
 #   (GPU_TEST_REPEAT=N runs them N times, each with fresh random inputs), video the video tests
 #   (their outcome depends on the machine's ffmpeg and OpenCV), lanes
-#   times 73k and 1M with 1-16 threads a particle, grid the tall column's grid phase at 73.4k and
-#   1M with 1, 4 and 8, scale times 282k, 1M and 4M, scale10m
+#   times 73k and 1M with 1-16 threads a particle, grid the tall column at 73.4k and 1M kernel by
+#   kernel (DFPBF_CUDA_KERNEL_TIMES=1), then its grid phase with 1 and 8, scale times 282k, 1M and 4M, scale10m
 #   the 9.8M at dt 0.005 s (steps 11-50) and 0.0025 s, wind1m times
 #   the 1M dam break with the wind blowing every step; render builds if needed, then checks the
 #   EGL device and CUDA-GL sharing (the RenderInterop tests, compute-sanitizer on a CUDA run with
@@ -308,10 +308,20 @@ if has warm; then
 fi
 
 if has grid; then
-  # Issue 19's grid build: the count and fill walks take DFPBF_CUDA_LANES threads a particle
-  # (1 is the one-thread walk they had before); the grid column, tall column at 73.4k and 1M.
+  # Issue 19's grid build and the rest of the step, kernel by kernel (DFPBF_CUDA_KERNEL_TIMES=1,
+  # cuda/kernel_timer.cuh): the tall column at 73.4k and 1M, with Chebyshev (the fastest solver
+  # there); the summary gets each run's line and its dearest kernels. Then the count and fill
+  # walks with 1 and 8 threads a particle (4 is the default) at the same sizes.
   for r in 0.025 0.010638298; do
-    for l in 1 4 8; do
+    DFPBF_CUDA_KERNEL_TIMES=1 $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 30 --warmup 5 \
+      --set particle_radius=$r --set solver.acceleration=chebyshev --csv "$OUT/grid-kernels-r$r.csv" \
+      >"$OUT/grid-kernels-r$r.log" 2>&1 &&
+      { note "$(bench_line grid-kernels-r$r "$OUT/grid-kernels-r$r.csv")";
+        note "$(sed -n '/^kernel (timed one by one)/,/^all timed kernels/p' "$OUT/grid-kernels-r$r.log" | head -14)"; } ||
+      note "grid kernels r=$r: FAILED ($(tail -2 "$OUT/grid-kernels-r$r.log" | tr '\n' ' '))"
+  done
+  for r in 0.025 0.010638298; do
+    for l in 1 8; do
       DFPBF_CUDA_LANES=$l $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 30 --warmup 5 \
         --set particle_radius=$r --csv "$OUT/grid-lanes$l-r$r.csv" >"$OUT/grid-lanes$l-r$r.log" 2>&1 &&
         note "$(bench_line grid-lanes$l-r$r "$OUT/grid-lanes$l-r$r.csv")" ||

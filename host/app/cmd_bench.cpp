@@ -66,6 +66,7 @@ bool run_steps(Simulation& sim, int warmup, long steps, StepSamples& samples) {
     std::fprintf(stderr, "dfpbf bench: simulation failed during warm-up: %s\n", w.reason.c_str());
     return false;
   }
+  sim.backend().take_kernel_times();  // the warm-up's go
   RunLoopOptions timed;
   timed.steps = steps;
   const RunOutcome t = RunLoop{&samples}.run(sim, timed);
@@ -74,6 +75,25 @@ bool run_steps(Simulation& sim, int warmup, long steps, StepSamples& samples) {
     return false;
   }
   return true;
+}
+
+// Where the backend timed its kernels (DFPBF_CUDA_KERNEL_TIMES=1): each one's launches and ms a
+// timed step, the dearest first, as rows kernel_NAME (median and mean both the mean a step).
+void add_kernel_rows(std::vector<KernelTime> times, std::size_t steps, double step_ms, std::vector<Row>& rows) {
+  if (times.empty() || steps == 0) return;
+  std::stable_sort(times.begin(), times.end(), [](const KernelTime& a, const KernelTime& b) { return a.ms > b.ms; });
+  const double per_step = 1.0 / static_cast<double>(steps);
+  double sum = 0.0;
+  std::printf("%-26s %12s %12s %10s\n", "kernel (timed one by one)", "launches", "ms_a_step", "of_step");
+  for (const KernelTime& k : times) {
+    const double ms = k.ms * per_step;
+    sum += ms;
+    std::printf("%-26s %12.1f %12.4f %9.1f%%\n", k.name.c_str(), k.launches * per_step, ms,
+                step_ms > 0 ? 100.0 * ms / step_ms : 0.0);
+    rows.push_back({"kernel_" + k.name, ms, ms});
+  }
+  std::printf("%-26s %12s %12.4f %9.1f%%  (the rest: host waits, copies, untimed launches)\n", "all timed kernels", "",
+              sum, step_ms > 0 ? 100.0 * sum / step_ms : 0.0);
 }
 
 // The rows of the timed steps, printed as a table with the bare neighbour pass and the memory.
@@ -89,8 +109,9 @@ void add_step_rows(const StepSamples& s, const PreparedRun& prepared, std::vecto
     std::printf("%-26s %12.3f %12.3f\n", r->name.c_str(), r->median_ms, r->mean_ms);
   std::printf("iterations a step: density %.2f (median %.0f), velocity %.2f (median %.0f)\n", mean(s.density_it),
               median(s.density_it), mean(s.velocity_it), median(s.velocity_it));
-  // The least an iteration can cost, on the grid of the last step.
   Backend& backend = prepared.sim->backend();
+  add_kernel_rows(backend.take_kernel_times(), s.total.size(), mean(s.total), rows);
+  // The least an iteration can cost, on the grid of the last step.
   const std::size_t fluid = prepared.initial.fluid_positions.size();
   const double bare = backend.time_bare_neighbour_pass(20);
   const double per_it = median(s.density_per_it);

@@ -31,8 +31,9 @@ int info_command() {
                   d.compute_major, d.compute_minor, d.total_memory / 1073741824.0, d.free_memory / 1073741824.0);
     try {
       const CudaTuning t = cuda_tuning_from_environment();
-      std::printf("        %d threads a particle (DFPBF_CUDA_LANES), %s (DFPBF_CUDA_DETERMINISTIC)\n", t.lanes,
-                  t.deterministic ? "deterministic" : "not deterministic");
+      std::printf("        %d threads a particle (DFPBF_CUDA_LANES), %s (DFPBF_CUDA_DETERMINISTIC)%s\n", t.lanes,
+                  t.deterministic ? "deterministic" : "not deterministic",
+                  t.kernel_times ? ", every kernel timed (DFPBF_CUDA_KERNEL_TIMES)" : "");
     } catch (const std::invalid_argument& e) {
       std::printf("        %s\n", e.what());
     }

@@ -3,6 +3,7 @@
 // particles. Host code sees no CUDA types through this header.
 #pragma once
 
+#include "cuda/core/kernel_time.cuh"
 #include "cuda/core/vec3.cuh"
 #include "cuda/physics/container_clamp.cuh"
 #include "cuda/physics/density_constraint.cuh"
@@ -259,6 +260,9 @@ class Backend {
   virtual void phase_end(Phase p) = 0;
   // Milliseconds per phase since the last call.
   virtual std::array<double, kPhaseCount> take_phase_times() = 0;
+  // Each kernel's time since the last call, in the order first launched, where the backend
+  // times its kernels one by one (CUDA, DFPBF_CUDA_KERNEL_TIMES=1; waits for the device); else empty.
+  virtual std::vector<KernelTime> take_kernel_times() { return {}; }
 
   // State, in the current (grid) order, with each particle's initial index.
   virtual void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) = 0;

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace dfpbf {
@@ -18,6 +19,11 @@ namespace dfpbf {
 std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, std::size_t cells,
                                       bool warm_start = false, bool chebyshev = false, bool coarse = false,
                                       double neighbours = 45.0, double boundary_neighbours = 25.0);
+
+// Throws std::runtime_error with the numbers where a run of `fluid` particles and `boundary`
+// ones needs more than the current device has free (cuda_backend_bytes_needed).
+void check_cuda_backend_fits(const EngineConfig& config, std::size_t fluid, std::size_t boundary,
+                             const std::string& device_name);
 
 // Throws std::runtime_error (CUDA failures, too little device memory: how much was needed and
 // how much was free) when it cannot run.

@@ -1,7 +1,8 @@
-// The CUDA backend's two environment settings, read on the host so that their checks are
-// tested where there is no GPU (README, "Environment"):
+// The CUDA backend's environment settings, read on the host so that their checks are tested
+// where there is no GPU (README, "Environment"):
 //   DFPBF_CUDA_LANES          threads of a warp sharing one particle's neighbour row: 1, 2, 4, 8, 16
 //   DFPBF_CUDA_DETERMINISTIC  0 skips the grid sort's per-cell ordering (to measure its cost), 1 keeps it
+//   DFPBF_CUDA_KERNEL_TIMES   1 times every kernel on its own (`dfpbf bench` prints them), 0 does not
 #pragma once
 
 namespace dfpbf {
@@ -9,11 +10,12 @@ namespace dfpbf {
 struct CudaTuning {
   int lanes = 4;              // measured best at 73k and 1M on the H100 (bench/RESULTS.md)
   bool deterministic = true;  // bit-identical runs; costs < 1 % of a step
+  bool kernel_times = false;  // an event pair around every launch (cuda/kernel_timer.cuh)
 };
 
-// From the two variables' values (nullptr or "" = unset, the default). Throws
+// From the variables' values (nullptr or "" = unset, the default). Throws
 // std::invalid_argument naming the variable, the values allowed and the value given.
-CudaTuning cuda_tuning_from(const char* lanes, const char* deterministic);
+CudaTuning cuda_tuning_from(const char* lanes, const char* deterministic, const char* kernel_times = nullptr);
 
 // From the process environment.
 CudaTuning cuda_tuning_from_environment();
