@@ -20,6 +20,7 @@
 #include "cuda/kernel_timer.cuh"
 #include "cuda/launch_per_particle.cuh"
 #include "cuda/ordered_reduction.cuh"
+#include "cuda/phase_events.cuh"
 #include "cuda/phases/body_clamp_phase.cuh"
 #include "cuda/phases/dfsph_phases.cuh"
 #include "cuda/phases/grid_phases.cuh"
@@ -54,8 +55,6 @@ class CudaBackend final : public Backend {
     device_name_ = prop.name;
     check_cuda_backend_fits(config_, n_, boundary.x.size(), device_name_);
     DFPBF_CUDA_CHECK(cudaStreamCreate(&stream_));
-    for (auto& e : begin_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
-    for (auto& e : end_) DFPBF_CUDA_CHECK(cudaEventCreate(&e));
     DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&reduced_, cudaEventDisableTiming));
     DFPBF_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), sizeof(HostScalars)));
     if (tuning.kernel_times) timer_ = std::make_unique<KernelTimer>(stream_);
@@ -71,8 +70,6 @@ class CudaBackend final : public Backend {
     cudaStreamSynchronize(stream_);
     solver_.reset();
     timer_.reset();
-    for (auto& e : begin_) cudaEventDestroy(e);
-    for (auto& e : end_) cudaEventDestroy(e);
     cudaEventDestroy(reduced_);
     if (host_) cudaFreeHost(host_);
     cudaStreamDestroy(stream_);
@@ -113,10 +110,12 @@ class CudaBackend final : public Backend {
   }
 
   void predict(float dt) override {
+    density_current_ = false;
     launch_.each(n_, PredictPhase{v_.data(), x_.data(), xp_.data(), config_.gravity, dt, config_.clamp}, "predict");
   }
 
   ParticleFault build_neighbourhoods() override {
+    density_current_ = false;
     grid_.sort(config_.grid, xp_.data(), n_, fault_.data(), stream_);
     DFPBF_CUDA_CHECK(cudaMemcpyAsync(&host_->fault, fault_.data(), sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
     DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
@@ -153,8 +152,10 @@ class CudaBackend final : public Backend {
     return ParticleFault{};
   }
 
+  // With the densities at x* in the same walk, for the first density iteration (as the CPU's).
   void compute_alpha(float epsilon) override {
-    launch_.each_lanes(n_, AlphaPhase{neighbourhood(), epsilon, alpha_.data()}, "alpha");
+    launch_.each_lanes(n_, AlphaDensityPhase{neighbourhood(), epsilon, alpha_.data(), density_.data()}, "alpha");
+    density_current_ = true;
   }
 
   void start_density_solve(float omega) override {
@@ -182,8 +183,14 @@ class CudaBackend final : public Backend {
     const bool chebyshev = config_.chebyshev_rho > 0.0f;
     if (chebyshev) chebyshev_start_.grow(n_), chebyshev_before_last_.grow(n_);
     const DeviceSolveResult r = solver_->solve(rule, density_hint_, [&](int k) {
-      launch_.each_lanes(n_, lambda, "density_lambda", partial_.data(), solver_->gate(k));
-      solver_->decide(partial_.data(), launch_.lane_blocks(n_), total_.data(), rule, 1.0, k, n_);
+      if (density_current_ && !p.recompute_alpha) {  // rho at x* is in density_ (compute_alpha): no walk
+        launch_.each_reduced(n_, LambdaFromDensityPhase{lambda}, partial_.data(), "lambda_from_density",
+                             solver_->gate(k));
+        solver_->decide(partial_.data(), particle_blocks(n_), total_.data(), rule, 1.0, k, n_);
+      } else {
+        launch_.each_lanes(n_, lambda, "density_lambda", partial_.data(), solver_->gate(k));
+        solver_->decide(partial_.data(), launch_.lane_blocks(n_), total_.data(), rule, 1.0, k, n_);
+      }
       if (chebyshev) launch_.each(n_, CopyPositionsPhase{xp_.data(), chebyshev_start_.data()}, "keep", solver_->gate(k));
       correct_positions(lambda_.data(), p.scorr, p.omega, solver_->gate(k));
       if (!chebyshev) return;
@@ -196,6 +203,7 @@ class CudaBackend final : public Backend {
   }
 
   double coarse_density_correction() override {
+    density_current_ = false;  // it forms rho at x* itself, and moves x*
     return coarse_.apply(config_, {grid_.cell_start(), boundary_cell_start_.data(), bbody_.data()}, neighbourhood(),
                          n_, launch_, stream_, {xp_.data(), density_.data(), delta_.data(), bound_.data()});
   }
@@ -304,15 +312,9 @@ class CudaBackend final : public Backend {
     return host_->total.max;
   }
 
-  // One begin/end event pair a phase; the times are read once a step, in take_phase_times(), so
-  // timing adds no synchronisation inside the step.
-  void phase_begin(Phase p) override {
-    const int k = static_cast<int>(p);
-    DFPBF_CUDA_CHECK(cudaEventRecord(begin_[k], stream_));
-    recorded_[k] = true;
-  }
-  void phase_end(Phase p) override { DFPBF_CUDA_CHECK(cudaEventRecord(end_[static_cast<int>(p)], stream_)); }
-  std::array<double, kPhaseCount> take_phase_times() override;
+  void phase_begin(Phase p) override { phase_events_.begin(static_cast<int>(p), stream_); }
+  void phase_end(Phase p) override { phase_events_.end(static_cast<int>(p), stream_); }
+  std::array<double, kPhaseCount> take_phase_times() override { return phase_events_.take(); }
   std::vector<KernelTime> take_kernel_times() override { return timer_ ? timer_->take() : std::vector<KernelTime>{}; }
 
   void download(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<uint32_t>& id) override {
@@ -387,6 +389,7 @@ class CudaBackend final : public Backend {
 
   // Eq. (12) for every particle from the same positions (Jacobi), then eq. (13).
   void correct_positions(const float* lambda, TensileCorrection scorr, float omega, SolveGate gate) {
+    density_current_ = false;
     launch_.each_lanes(n_, CorrectionPhase{neighbourhood(), lambda, scorr, delta_.data()}, "correction", nullptr, gate);
     launch_.each(n_,
                  ApplyCorrectionPhase{xp_.data(), delta_.data(), 1.0f + omega, config_.clamp, config_.max_correction,
@@ -432,8 +435,7 @@ class CudaBackend final : public Backend {
   std::string device_name_;
   cudaStream_t stream_ = nullptr;
   cudaEvent_t reduced_ = nullptr;
-  std::array<cudaEvent_t, kPhaseCount> begin_{}, end_{};
-  std::array<bool, kPhaseCount> recorded_{};
+  PhaseEvents<kPhaseCount> phase_events_;  // the step's phase times (phase_events.cuh)
   HostScalars* host_ = nullptr;
   std::unique_ptr<KernelTimer> timer_;  // DFPBF_CUDA_KERNEL_TIMES=1 only
   ParticleLauncher launch_{nullptr, 4};
@@ -466,6 +468,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
   int density_hint_ = 1, velocity_hint_ = 1;
+  bool density_current_ = false;  // density_ holds rho at x* and x* has not moved since (cpu_backend.h)
   DeviceBuffer<uint32_t> fault_;
   DeviceBuffer<uint32_t> bound_;  // the trust region's counters (reset_bound_counters)
   uint32_t bound_count_seen_ = 0, bound_first_seen_ = kNone;
@@ -549,19 +552,6 @@ BoundReport CudaBackend::take_bound_report(bool with_particle) {
   bound_count_seen_ = 0;
   bound_first_seen_ = kNone;
   return b;
-}
-
-std::array<double, kPhaseCount> CudaBackend::take_phase_times() {
-  std::array<double, kPhaseCount> t{};
-  for (int k = 0; k < kPhaseCount; ++k) {
-    if (!recorded_[k]) continue;
-    DFPBF_CUDA_CHECK(cudaEventSynchronize(end_[k]));
-    float ms = 0.0f;
-    DFPBF_CUDA_CHECK(cudaEventElapsedTime(&ms, begin_[k], end_[k]));
-    t[k] = ms;
-    recorded_[k] = false;
-  }
-  return t;
 }
 
 double CudaBackend::time_bare_neighbour_pass(int repeats) {

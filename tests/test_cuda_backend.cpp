@@ -342,10 +342,14 @@ TEST(Cuda, KernelTimesLeaveTheBitsAndFitWithinTheSteps) {
     EXPECT_EQ(k->launches, sort->launches) << once;
     EXPECT_GT(k->ms, 0.0) << once;
   }
-  // Launched for every iteration run (the batches also launch gated ones, which return at once).
+  // The first iteration of a step takes rho from step 3's walk, the others walk; every iteration
+  // run is launched (the batches also launch gated ones, which return at once).
+  const KernelTime* first = find("lambda_from_density");
   const KernelTime* lambda = find("density_lambda");
+  ASSERT_NE(first, nullptr);
   ASSERT_NE(lambda, nullptr);
-  EXPECT_GE(lambda->launches, density_iterations);
+  EXPECT_EQ(first->launches, sort->launches);
+  EXPECT_GE(first->launches + lambda->launches, density_iterations);
   double sum = 0.0;
   for (const KernelTime& k : times) sum += k.ms;
   EXPECT_LT(sum, wall_ms) << "the kernels' times add up to more than the steps took";

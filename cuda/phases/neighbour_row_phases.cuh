@@ -18,21 +18,9 @@
 
 namespace dfpbf {
 
-// Step 3, eq. (11).
-struct AlphaPhase {
-  Neighbourhood nb;
-  float epsilon;
-  float* alpha;
-  template <class Lanes>
-  DFPBF_HD void operator()(uint32_t i, const Lanes& lanes, bool writes) const {
-    const float a = alpha_factor(i, nb, epsilon, lanes);
-    if (writes) alpha[i] = a;
-  }
-};
-
-// Step 3 with the densities at the same positions (the CPU's first density iteration takes
-// them instead of walking the rows again: LambdaFromDensityPhase); also DFSPH's factor ([BK17]
-// Algorithm 1 after the neighbour search).
+// Step 3, eq. (11), with the densities (eq. 5) at the same positions: the first density
+// iteration takes them instead of walking the rows again (LambdaFromDensityPhase); also DFSPH's
+// factor ([BK17] Algorithm 1 after the neighbour search).
 struct AlphaDensityPhase {
   Neighbourhood nb;
   float epsilon;
