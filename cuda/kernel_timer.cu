@@ -38,17 +38,27 @@ void KernelTimer::begin(const char* name) {
   pending_.push_back(Pending{name, start, nullptr});
 }
 
-void KernelTimer::end() {
-  if (pending_.empty() || pending_.back().stop) throw CudaError("KernelTimer::end without begin");
-  const cudaEvent_t stop = event();
-  DFPBF_CUDA_CHECK(cudaEventRecord(stop, stream_));
+void KernelTimer::end() noexcept {
+  if (pending_.empty() || pending_.back().stop) return;  // no open pair: nothing to close
+  cudaEvent_t stop = nullptr;
+  if (!spare_.empty()) {
+    stop = spare_.back();
+    spare_.pop_back();
+  } else if (cudaEventCreate(&stop) != cudaSuccess) {
+    return;  // the pair stays open and is dropped at take()
+  }
+  if (cudaEventRecord(stop, stream_) != cudaSuccess) {
+    spare_.push_back(stop);
+    return;
+  }
   pending_.back().stop = stop;
 }
 
 void KernelTimer::collect() {
   DFPBF_CUDA_CHECK(cudaStreamSynchronize(stream_));
   for (const Pending& p : pending_) {
-    if (!p.stop) throw CudaError(std::string("KernelTimer: region '") + p.name + "' was not ended");
+    spare_.push_back(p.start);
+    if (!p.stop) continue;  // left open by a failed launch or record (end()): no time to add
     float ms = 0.0f;
     DFPBF_CUDA_CHECK(cudaEventElapsedTime(&ms, p.start, p.stop));
     KernelTime* t = nullptr;
@@ -60,7 +70,6 @@ void KernelTimer::collect() {
     }
     t->launches += 1;
     t->ms += ms;
-    spare_.push_back(p.start);
     spare_.push_back(p.stop);
   }
   pending_.clear();

@@ -24,9 +24,10 @@ class KernelTimer {
   ~KernelTimer();
 
   // Marks the start and the end of one launch or region on the stream; `name` must outlive the
-  // timer (a string literal). Regions do not nest.
+  // timer (a string literal). Regions do not nest. end() throws nothing (it runs in TimedRegion's
+  // destructor, also while an exception unwinds): a pair it cannot close is dropped at take().
   void begin(const char* name);
-  void end();
+  void end() noexcept;
   // The times since the last take(), in the order the names were first seen; waits for the device.
   std::vector<KernelTime> take();
 
