@@ -174,6 +174,33 @@ TEST(RigidBodies, SamplingPutsTheLayerInsideTheMeshAndTakesTheFluidItDisplaces) 
   EXPECT_LT(taken, 0.008 * 2.0);
 }
 
+// A body is sampled at its own spacing (bodies[i].spacing), whatever the container's.
+TEST(RigidBodies, ABodyIsSampledAtItsOwnSpacingNotTheContainers) {
+  const Scene base = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.5, 0.025, box_body(0.5, 0.5, 0.2, 0.2, false)));
+  auto body_samples = [](const Scene& s) {
+    const InitialState st = sample_scene(s);
+    const BodySample& b = st.bodies.at(0);
+    return std::vector<glm::dvec3>(st.boundary_positions.begin() + static_cast<long>(b.first),
+                                   st.boundary_positions.begin() + static_cast<long>(b.first + b.count));
+  };
+  const std::vector<glm::dvec3> at_r = body_samples(base);
+  Scene coarse_walls = base;
+  coarse_walls.boundary_spacing = 1.7;
+  EXPECT_LT(sample_scene(coarse_walls).boundary_positions.size(), sample_scene(base).boundary_positions.size());
+  EXPECT_EQ(body_samples(coarse_walls), at_r) << "the container's spacing changed the body's samples";
+  Scene coarse_body = base;
+  coarse_body.bodies[0].spacing = 1.5;
+  const std::vector<glm::dvec3> wide = body_samples(coarse_body);
+  const double r = base.particle_radius;
+  for (std::size_t a = 0; a < wide.size(); ++a)
+    for (std::size_t b = a + 1; b < wide.size(); ++b)
+      ASSERT_GE(glm::length(wide[a] - wide[b]), 1.5 * r * (1.0 - 1e-9)) << a << ", " << b;
+  // Poisson-disk samples cover a surface at about one per b^2: 1.5^2 = 2.25 times fewer.
+  const double ratio = static_cast<double>(at_r.size()) / static_cast<double>(wide.size());
+  EXPECT_GT(ratio, 1.7);
+  EXPECT_LT(ratio, 2.9);
+}
+
 TEST(RigidBodies, ABodysVolumesCountItsOwnParticlesOnly) {
   // A body touching the container: its particles' volumes are those of the body alone.
   const Scene s = test::parse_in_scenes(test::pool_with_body(1.0, 1.0, 0.3, 0.025, box_body(0.5, 0.5, 0.0, 0.2, false)));

@@ -132,7 +132,7 @@ TEST(SceneLoader, DefaultsForOptionalKeys) {
   EXPECT_EQ(s.description, "");
   EXPECT_EQ(s.rest_density, 1000.0);
   EXPECT_EQ(s.gravity, glm::dvec3(0, 0, -9.81));
-  EXPECT_EQ(s.boundary_spacing, 1.0);
+  EXPECT_EQ(s.boundary_spacing, 1.28);
   EXPECT_TRUE(s.boundary_volume_calibrated);
   EXPECT_TRUE(s.clamp_to_container);
   EXPECT_EQ(s.fluid_blocks[0].velocity, glm::dvec3(0.0));
@@ -468,16 +468,16 @@ TEST(SceneFiles, AllLoadWithTheirParticleCounts) {
       {"lighthouse_wind_t6_pw075", 44625}, {"lifebuoy_no_wind", 45696}, {"lifebuoy_wind_x15_z8", 45696},
       {"lifebuoy_wind_x18_z05", 45696}, {"boat_in_wind", 27657}};
   const std::map<std::string, std::size_t> boundary = {
-      {"dam_break_19k", 172802}, {"dam_break_35k", 172802}, {"dam_break_58k", 172802},
-      {"dam_break_73k", 172802}, {"dam_break_67k", 225002}, {"default", 24002}, {"small_dam_break", 24802},
-      {"resting_column", 2050},
-      {"wind_block_none", 172496}, {"wind_block_x18_z05", 172496}, {"wind_block_x15_z8", 172496}, {"wind_block_x10", 172496},
-      {"tall_dam_break_19k", 172802}, {"tall_dam_break_35k", 172802}, {"tall_dam_break_58k", 172802},
-      {"tall_dam_break_73k", 172802}, {"tall_wind_block_x18_z05", 172496},
+      {"dam_break_19k", 105846}, {"dam_break_35k", 105846}, {"dam_break_58k", 105846},
+      {"dam_break_73k", 105846}, {"dam_break_67k", 138770}, {"default", 15090}, {"small_dam_break", 15492},
+      {"resting_column", 1328},
+      {"wind_block_none", 105968}, {"wind_block_x18_z05", 105968}, {"wind_block_x15_z8", 105968}, {"wind_block_x10", 105968},
+      {"tall_dam_break_19k", 105846}, {"tall_dam_break_35k", 105846}, {"tall_dam_break_58k", 105846},
+      {"tall_dam_break_73k", 105846}, {"tall_wind_block_x18_z05", 105968},
       // The container's, then the bodies' Poisson-disk samples.
-      {"floating_cube", 12710}, {"lighthouse_no_wind", 113975}, {"lighthouse_wind_t5_pw1", 113975},
-      {"lighthouse_wind_t6_pw075", 113975}, {"lifebuoy_no_wind", 66573}, {"lifebuoy_wind_x15_z8", 66573},
-      {"lifebuoy_wind_x18_z05", 66573}, {"boat_in_wind", 45906}};
+      {"floating_cube", 8174}, {"lighthouse_no_wind", 70597}, {"lighthouse_wind_t5_pw1", 70597},
+      {"lighthouse_wind_t6_pw075", 70597}, {"lifebuoy_no_wind", 41147}, {"lifebuoy_wind_x15_z8", 41147},
+      {"lifebuoy_wind_x18_z05", 41147}, {"boat_in_wind", 28888}};
   // Of the boundary particles, each body's own.
   const std::map<std::string, std::size_t> body = {
       {"floating_cube", 420}, {"lighthouse_no_wind", 2037}, {"lighthouse_wind_t5_pw1", 2037},

@@ -80,11 +80,11 @@ double body_layer_inset(double particle_radius) { return 0.65 * particle_radius;
 
 void sample_bodies(const Scene& scene, InitialState& state) {
   if (scene.bodies.empty()) return;
-  const double spacing = scene.boundary_spacing * scene.particle_radius;
   const std::size_t first_body_sample = state.boundary_positions.size();
   state.boundary_bodies.resize(state.boundary_positions.size(), 0u);
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
     const RigidBodySettings& rb = scene.bodies[k];
+    const double spacing = rb.spacing * scene.particle_radius;
     const std::string key = "bodies[" + std::to_string(k) + "]";
     BodySample b;
     b.name = rb.name;

@@ -1,5 +1,5 @@
 // Turns the scene's rigid bodies into boundary particles (paper section 4.2): each mesh, placed,
-// moved inwards by 0.65 r (body_layer_inset) and Poisson-disk sampled at the boundary spacing, so
+// moved inwards by 0.65 r (body_layer_inset) and Poisson-disk sampled at its own spacing (bodies[i].spacing), so
 // that the fluid, which under load keeps about 1.3 r from a boundary particle layer, leaves the
 // mesh's own volume free (docs/physics.md, "Rigid bodies"). Used by the engine and the reference
 // alike.

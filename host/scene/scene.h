@@ -48,6 +48,7 @@ struct RigidBodySettings {
   glm::dvec3 angular_velocity{0.0};   // initial angular velocity, rad/s
   double friction = 0.5;              // Coulomb coefficient of its contacts
   int seed = 1;                       // of the surface sampling
+  double spacing = 1.0;               // of its Poisson-disk samples, in particle radii
 };
 
 struct SolverSettings {
@@ -123,7 +124,9 @@ struct Scene {
   double rest_density = 1000.0;
   glm::dvec3 gravity{0.0, 0.0, -9.81};
   Box container;                    // closed box lined with one layer of boundary particles
-  double boundary_spacing = 1.0;    // boundary sample spacing, in particle radii
+  // The container's boundary lattice spacing, in particle radii. 1.28 gives the paper's 34.8k
+  // dam-break box 105,846 particles, its 106.2k (bench/RESULTS.md: 15 % off the CPU step).
+  double boundary_spacing = 1.28;
   // gamma in V_b = gamma / sum_k W_bk. Calibrated (the default): gamma such that a fluid particle
   // one lattice spacing from a flat wall, in a resting lattice, has exactly the rest density.
   bool boundary_volume_calibrated = true;

@@ -84,9 +84,11 @@ Section<Scene> boundary_section() {
                    {}};
   Declare<Scene> d(s);
   d.number("spacing", &Scene::boundary_spacing, positive(),
-           "distance between neighbouring boundary particles, in particle radii (1.0 means r, half the fluid "
-           "spacing). The boundary volumes adapt to the sampling density; a spacing of the order of h = 4r or more "
-           "leaves holes the fluid can pass through, so keep it at 2 or below");
+           "distance between neighbouring boundary particles of the container's walls, in particle radii (1.0 "
+           "means r, half the fluid spacing). The default 1.28 gives the paper's 34.8k dam-break box 105,846 "
+           "particles, near its 106.2k. The boundary volumes adapt to the sampling density; a spacing of the order "
+           "of h = 4r or more leaves holes the fluid can pass through, so keep it at 2 or below. Bodies have their "
+           "own, `bodies[i].spacing`");
   // gamma of V_b = gamma / sum_k W_bk (docs/physics.md): "calibrated" leaves it to the solvers,
   // which compute it from the kernel and the two spacings.
   const std::string expect = "a positive number or \"calibrated\"";

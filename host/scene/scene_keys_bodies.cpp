@@ -36,6 +36,10 @@ Section<RigidBodySettings> body_section() {
            "Coulomb friction coefficient of its contacts with the container and the static bodies");
   d.integer("seed", &RigidBodySettings::seed, 0, 2147483647, "an integer in [0, 2147483647]",
             "seed of the Poisson-disk surface sampling: the same seed gives the same points on every machine");
+  d.number("spacing", &RigidBodySettings::spacing, positive(),
+           "distance between neighbouring boundary particles of this body, in particle radii: no two of its "
+           "Poisson-disk samples are closer. 1.0 (r) keeps the fluid out where a wave hits hard; the container's "
+           "lattice has its own, `boundary.spacing`");
   finish(s, RigidBodySettings{});
   return s;
 }

@@ -57,17 +57,17 @@ double boundary_count(const Box& box, double d) {
 }
 
 // The bodies' boundary particles, roughly (body_sampling.h): Poisson-disk samples no two closer
-// than b = boundary.spacing r cover at most what a hexagonal packing would, one a (sqrt 3 / 2) b^2
+// than b = bodies[i].spacing r cover at most what a hexagonal packing would, one a (sqrt 3 / 2) b^2
 // = 0.87 b^2 of surface. The area is the placed mesh's (the sampled surface, moved inwards by r,
 // is a little smaller), so the count errs high: on the shipped scenes the sampler's dart throwing
 // takes 2.3 to 2.7 times fewer, and tests/test_scene_size.cpp holds the estimate within 1 to 3
 // times the count. A mesh that cannot be read counts nothing: the loader has refused it already
 // (scene_sections.cpp, read_body).
 double body_count_estimate(const Scene& scene) {
-  const double b = scene.boundary_spacing * scene.particle_radius;
-  if (!(b > 0.0)) return 0.0;
   double total = 0.0;
   for (const RigidBodySettings& body : scene.bodies) {
+    const double b = body.spacing * scene.particle_radius;
+    if (!(b > 0.0)) continue;
     try {
       const TriangleMesh mesh =
           placed(load_obj_mesh(body.mesh_path), MeshPlacement{body.position, body.rotation, body.scale});
@@ -224,7 +224,7 @@ std::optional<SceneProblem> size_problem(const Scene& scene, const SceneSize& z,
 
   std::string text = lead + " would need about " + about(z.fluid_particles) + " fluid particles (fluid_blocks), " +
                      about(z.boundary_particles) + " boundary particles (container, " +
-                     (scene.bodies.empty() ? "" : "bodies, ") + "boundary.spacing), " +
+                     "boundary.spacing" + (scene.bodies.empty() ? "" : ", bodies, bodies[i].spacing") + "), " +
                      about(z.grid_cells) + " grid cells of h = 4r (container) and about " + gib(z.host_bytes) +
                      " of memory (an estimate for the CPU backend); too much: " + exceeded +
                      ". This engine holds at most " + limit(l.max_particles) + " particles of each kind, " +
