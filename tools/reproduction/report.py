@@ -370,7 +370,7 @@ def differences_section(mode):
            "Figure 9 block at r = 1/37 m holds 59,616 particles (the paper says 57.9k, which no radius gives for "
            "its stated block); the lighthouse and lifebuoy scenes are sized by us, the paper's text gives none.",
            "- **Boundary.** The paper samples the 34.8k box with 106.2k non-uniform boundary particles; ours is "
-           "a uniform layer at spacing r, 172,802 particles, with calibrated volumes.",
+           "a uniform layer at spacing 1.28 r, 105,846 particles, with calibrated volumes (bodies at spacing r).",
            "- **The stop criterion.** Every method stops when the mean of max(ρ/ρ0 − 1, 0) over the fluid is at "
            "most η (and while one particle is more than 3 % compressed, which no shipped scene reaches). The "
            "paper does not define over which particles its mean runs, nor over which steps its Table 1 "
