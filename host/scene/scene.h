@@ -125,7 +125,8 @@ struct Scene {
   glm::dvec3 gravity{0.0, 0.0, -9.81};
   Box container;                    // closed box lined with one layer of boundary particles
   // The container's boundary lattice spacing, in particle radii. 1.28 gives the paper's 34.8k
-  // dam-break box 105,846 particles, its 106.2k (bench/RESULTS.md: 15 % off the CPU step).
+  // dam-break box 105,846 particles, its 106.2k (bench/RESULTS.md: the CPU step 5-8 % faster on
+  // a quiet machine than at 1.0, and steadier on a busy one). Bodies: RigidBodySettings::spacing.
   double boundary_spacing = 1.28;
   // gamma in V_b = gamma / sum_k W_bk. Calibrated (the default): gamma such that a fluid particle
   // one lattice spacing from a flat wall, in a resting lattice, has exactly the rest density.
