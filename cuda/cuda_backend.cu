@@ -47,13 +47,13 @@ class CudaBackend final : public Backend {
   CudaBackend(const EngineConfig& config, const FluidState& fluid, const BoundarySet& boundary,
               const CudaTuning& tuning, int device)
       : config_(config), n_(static_cast<uint32_t>(fluid.x.size())), lanes_(tuning.lanes),
-        deterministic_(tuning.deterministic) {
+        deterministic_(tuning.deterministic), row_scratch_(tuning.row_scratch) {
     grid_.set_deterministic(deterministic_);
     DFPBF_CUDA_CHECK(cudaSetDevice(device));
     cudaDeviceProp prop{};
     DFPBF_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
     device_name_ = prop.name;
-    check_cuda_backend_fits(config_, n_, boundary.x.size(), device_name_);
+    check_cuda_backend_fits(config_, n_, boundary.x.size(), device_name_, row_scratch_ ? row_scratch_bytes(n_) : 0);
     DFPBF_CUDA_CHECK(cudaStreamCreate(&stream_));
     DFPBF_CUDA_CHECK(cudaEventCreateWithFlags(&reduced_, cudaEventDisableTiming));
     DFPBF_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), sizeof(HostScalars)));
@@ -77,7 +77,8 @@ class CudaBackend final : public Backend {
 
   std::string name() const override {
     return "cuda (" + device_name_ + ", " + std::to_string(lanes_) + " threads a particle" +
-           (deterministic_ ? "" : ", not deterministic") + (timer_ ? ", every kernel timed" : "") + ")";
+           (deterministic_ ? "" : ", not deterministic") + (timer_ ? ", every kernel timed" : "") +
+           (row_scratch_ ? ", rows from one walk" : "") + ")";
   }
   uint32_t fluid_count() const override { return n_; }
   uint32_t boundary_count() const override { return static_cast<uint32_t>(bx_.size()); }
@@ -130,8 +131,13 @@ class CudaBackend final : public Backend {
     const GridView fluid{config_.grid, xp_.data(), grid_.cell_start()};
     const GridView boundary{config_.grid, bx_.data(), boundary_cell_start_.data()};
     // Counts go straight into the offset arrays and are scanned in place (CUB allows it).
+    // With DFPBF_CUDA_ROW_SCRATCH=1 the count keeps each particle's hits for the fill to copy
+    // (grid_phases.cuh, RowScratch; every particle at once, so first = 0).
+    const RowScratch scratch = row_scratch_ ? RowScratch{row_scratch_fluid_.data(), row_scratch_boundary_.data(),
+                                                         kRowScratchFluid, kRowScratchBoundary}
+                                            : RowScratch{};
     const CountNeighboursPhase count{fluid, boundary, n_, config_.kernel.h2, fluid_offsets_.data(),
-                                     boundary_offsets_.data()};
+                                     boundary_offsets_.data(), scratch};
     launch_.each_lanes(n_ + 1, count, "count_neighbours");
     {
       const TimedRegion timed(timer_.get(), "scan_rows");
@@ -147,7 +153,8 @@ class CudaBackend final : public Backend {
     boundary_indices_.grow(host_->boundary_total);
     launch_.each_lanes(n_,
                        FillNeighboursPhase{fluid, boundary, config_.kernel.h2, fluid_offsets_.data(),
-                                           fluid_indices_.data(), boundary_offsets_.data(), boundary_indices_.data()},
+                                           fluid_indices_.data(), boundary_offsets_.data(), boundary_indices_.data(),
+                                           scratch},
                        "fill_neighbours");
     return ParticleFault{};
   }
@@ -432,6 +439,7 @@ class CudaBackend final : public Backend {
   uint32_t n_ = 0;
   int lanes_ = 4;
   bool deterministic_ = true;
+  bool row_scratch_ = false;  // DFPBF_CUDA_ROW_SCRATCH: the count's hits, n + 1 rows of each capacity
   std::string device_name_;
   cudaStream_t stream_ = nullptr;
   cudaEvent_t reduced_ = nullptr;
@@ -465,6 +473,7 @@ class CudaBackend final : public Backend {
   DeviceBuffer<uint32_t> push_body_;
   bool pushed_ = false;                  // the body clamp ran since the last accumulate
   DeviceBuffer<uint32_t> fluid_offsets_, boundary_offsets_, fluid_indices_, boundary_indices_;
+  DeviceBuffer<uint32_t> row_scratch_fluid_, row_scratch_boundary_;
   DeviceBuffer<unsigned char> scan_temp_;
   DeviceBuffer<SumMaxD> partial_, total_;
   int density_hint_ = 1, velocity_hint_ = 1;
@@ -498,6 +507,10 @@ void CudaBackend::allocate_fluid(const FluidState& fluid) {
   scratch_id_.resize(n_);
   fluid_offsets_.resize(n_ + 1);
   boundary_offsets_.resize(n_ + 1);
+  if (row_scratch_) {
+    row_scratch_fluid_.resize((std::size_t{n_} + 1) * kRowScratchFluid);
+    row_scratch_boundary_.resize((std::size_t{n_} + 1) * kRowScratchBoundary);
+  }
   partial_.resize(launch_.lane_blocks(n_) + 1);
   total_.resize(1);
   fault_.resize(1);
@@ -566,7 +579,8 @@ std::size_t CudaBackend::device_bytes() const {
   for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &impulse_, &moment_, &push_,
                         &chebyshev_start_, &chebyshev_before_last_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,
-                        &fluid_indices_, &boundary_indices_, &push_body_})
+                        &fluid_indices_, &boundary_indices_, &push_body_, &row_scratch_fluid_,
+                        &row_scratch_boundary_})
     total += b->bytes();
   for (const auto* b : {&alpha_, &lambda_, &density_, &divergence_, &carried_, &multiplier_sum_, &bvol_, &lambda_sum_,
                         &velocity_lambda_sum_})

@@ -4,6 +4,7 @@
 
 #include "cuda/core/cuda_check.cuh"
 #include "cuda/core/vec3.cuh"
+#include "cuda/phases/grid_phases.cuh"
 
 #include <cuda_runtime.h>
 
@@ -29,12 +30,17 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
   return static_cast<std::size_t>(per_fluid * fluid + per_boundary * boundary + per_cell * cells) + (64u << 20);
 }
 
+std::size_t row_scratch_bytes(std::size_t fluid) {
+  return (fluid + 1) * (kRowScratchFluid + kRowScratchBoundary) * sizeof(uint32_t);
+}
+
 void check_cuda_backend_fits(const EngineConfig& config, std::size_t fluid, std::size_t boundary,
-                             const std::string& device_name) {
+                             const std::string& device_name, std::size_t extra_bytes) {
   std::size_t free_b = 0, total_b = 0;
   DFPBF_CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
   const std::size_t need = cuda_backend_bytes_needed(fluid, boundary, config.grid.cell_count(), config.warm_start > 0.0f,
-                                                     config.chebyshev_rho > 0.0f, config.coarse_sweeps > 0);
+                                                     config.chebyshev_rho > 0.0f, config.coarse_sweeps > 0) +
+                           extra_bytes;
   if (need > free_b) {
     throw std::runtime_error("--backend cuda: the scene needs about " + std::to_string(need >> 20) +
                              " MiB of device memory and " + device_name + " has " + std::to_string(free_b >> 20) +

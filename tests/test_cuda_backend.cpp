@@ -1,5 +1,6 @@
 // The CUDA backend against the CPU backend and the reference. These run where a CUDA device
 // is usable (the GPU machine, tools/gpu-check.sh) and report skipped everywhere else.
+#include "cuda/phases/grid_phases.cuh"
 #include "engine/backend_factory.h"
 #include "engine/device_query.h"
 #include "cuda_test_support.h"
@@ -198,18 +199,35 @@ TEST(Cuda, BatchedSolvesTakeTheSameIterationsAsTheHostLoop) {
 // The rows are filled by L threads a particle (for_each_point_near_numbered): for each lane
 // count, the sets must be brute force's, and in the one-thread walk's order, which visits the
 // grid's slots in increasing order (rows of cells in key order, each a contiguous range).
+// With DFPBF_CUDA_ROW_SCRATCH=1 the fill copies the count's hits (and walks again the rows longer
+// than the scratch: here the boundary rows of the corners): the rows must be the same entries.
 TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
   const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
-  for (const char* lanes : {"1", "4", "16"}) {
+  for (const char* lanes : {"1", "4", "16"})
+  for (const char* row_scratch : {"0", "1"}) {
     const LanesForThisScope use(lanes);
-    SCOPED_TRACE(std::string("threads a particle: ") + lanes);
+    setenv("DFPBF_CUDA_ROW_SCRATCH", row_scratch, 1);
+    SCOPED_TRACE(std::string("threads a particle: ") + lanes + ", DFPBF_CUDA_ROW_SCRATCH=" + row_scratch);
     auto gpu = test::make_gpu(scene, st);
+    unsetenv("DFPBF_CUDA_ROW_SCRATCH");
     gpu->predict(0.0f);
     ASSERT_FALSE(gpu->build_neighbourhoods().found);
     std::vector<uint32_t> fo, fi, bo, bi;
     gpu->download_neighbour_lists(fo, fi, bo, bi);
+    static std::vector<uint32_t> walked[4];  // the rows without the scratch, same lanes
+    if (row_scratch[0] == '0') {
+      walked[0] = fo, walked[1] = fi, walked[2] = bo, walked[3] = bi;
+    } else {
+      EXPECT_EQ(fo, walked[0]);
+      EXPECT_EQ(fi, walked[1]);
+      EXPECT_EQ(bo, walked[2]);
+      EXPECT_EQ(bi, walked[3]);
+      uint32_t longer = 0;
+      for (std::size_t i = 0; i + 1 < bo.size(); ++i) longer += bo[i + 1] - bo[i] > kRowScratchBoundary;
+      EXPECT_GT(longer, 0u) << "no boundary row longer than the scratch: the second walk went untested";
+    }
     const State s = state_of(*gpu);
     const float h2 = make_engine_config(scene).kernel.h2;
     ASSERT_EQ(bo.size(), s.x.size() + 1);

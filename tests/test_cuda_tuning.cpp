@@ -9,9 +9,10 @@
 namespace dfpbf {
 namespace {
 
-std::string message_of(const char* lanes, const char* deterministic, const char* kernel_times = nullptr) {
+std::string message_of(const char* lanes, const char* deterministic, const char* kernel_times = nullptr,
+                       const char* row_scratch = nullptr) {
   try {
-    cuda_tuning_from(lanes, deterministic, kernel_times);
+    cuda_tuning_from(lanes, deterministic, kernel_times, row_scratch);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -42,6 +43,13 @@ TEST(CudaTuning, KernelTimesCanBeSwitchedOnAndOff) {
   EXPECT_TRUE(cuda_tuning_from(nullptr, nullptr, "1").deterministic);  // the others untouched
 }
 
+TEST(CudaTuning, RowScratchIsOffUnlessAskedFor) {
+  EXPECT_FALSE(cuda_tuning_from(nullptr, nullptr, nullptr, nullptr).row_scratch);
+  EXPECT_TRUE(cuda_tuning_from(nullptr, nullptr, nullptr, "1").row_scratch);
+  EXPECT_FALSE(cuda_tuning_from(nullptr, nullptr, nullptr, "0").row_scratch);
+  EXPECT_EQ(cuda_tuning_from(nullptr, nullptr, nullptr, "1").lanes, 4);  // the others untouched
+}
+
 TEST(CudaTuning, BadValuesNameTheVariableTheChoicesAndTheValue) {
   for (const char* bad : {"3", "32", "0", "four", " 4", "4x"}) {
     const std::string m = message_of(bad, nullptr);
@@ -58,6 +66,11 @@ TEST(CudaTuning, BadValuesNameTheVariableTheChoicesAndTheValue) {
     const std::string m = message_of(nullptr, nullptr, bad);
     EXPECT_NE(m.find("DFPBF_CUDA_KERNEL_TIMES"), std::string::npos) << bad;
     EXPECT_NE(m.find("expected 0"), std::string::npos) << m;
+    EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
+  }
+  for (const char* bad : {"2", "true", "1 "}) {
+    const std::string m = message_of(nullptr, nullptr, nullptr, bad);
+    EXPECT_NE(m.find("DFPBF_CUDA_ROW_SCRATCH"), std::string::npos) << bad;
     EXPECT_NE(m.find(std::string("'") + bad + "'"), std::string::npos) << m;
   }
 }

@@ -1,12 +1,17 @@
 // The counting-sort grid's neighbour sets equal brute force exactly: random points (negative
 // coordinates included), points on cell faces, rows longer than the CPU count's scratch, more
-// particles than one of its blocks, and both fluid-fluid and fluid-boundary sets.
+// particles than one of its blocks, and both fluid-fluid and fluid-boundary sets; and the rows of
+// the GPU lanes' path (numbered hits, the scratch rows copied) are the CPU backend's.
+#include "cuda/phases/grid_phases.cuh"
+#include "engine/counting_sort_grid_cpu.h"
 #include "engine_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 #include <set>
+#include <string>
 
 using namespace dfpbf;
 
@@ -137,6 +142,82 @@ TEST(EngineGrid, PointsOnCellFacesMatchBruteForce) {
     }
   for (int i = 0; i < 400; ++i) fluid.push_back(Vec3{u(rng), u(rng), u(rng)});
   expect_neighbours_equal_brute_force(fluid, boundary, lo, hi, h);
+}
+
+// SingleLane under another name: the grid phases then take the path the GPU's lanes take (hits
+// numbered by for_each_point_near_numbered, the scratch rows copied lane by lane), not the CPU's
+// branch-free store.
+struct NumberedLane : SingleLane {};
+
+// The rows the count and fill phases build on the lanes' path, with no scratch and with scratch
+// rows short enough that some rows fit and others are walked again.
+struct LanePathRows {
+  std::vector<uint32_t> fo, fi, bo, bi;
+};
+
+LanePathRows rows_on_the_lanes_path(const GridView& fluid, const GridView& boundary, uint32_t n, float h2,
+                                    uint32_t fluid_capacity, uint32_t boundary_capacity) {
+  LanePathRows r;
+  r.fo.assign(n + 1, 0);
+  r.bo.assign(n + 1, 0);
+  std::vector<uint32_t> fs((std::size_t{n} + 1) * fluid_capacity), bs((std::size_t{n} + 1) * boundary_capacity);
+  const RowScratch scratch =
+      fluid_capacity ? RowScratch{fs.data(), bs.data(), fluid_capacity, boundary_capacity} : RowScratch{};
+  const CountNeighboursPhase count{fluid, boundary, n, h2, r.fo.data(), r.bo.data(), scratch};
+  for (uint32_t k = 0; k <= n; ++k) count(k, NumberedLane{}, true);
+  uint32_t tf = 0, tb = 0;
+  for (uint32_t k = 0; k <= n; ++k) {
+    const uint32_t f = r.fo[k], b = r.bo[k];
+    r.fo[k] = tf, r.bo[k] = tb;
+    tf += f, tb += b;
+  }
+  r.fi.assign(tf, 0xffffffffu);
+  r.bi.assign(tb, 0xffffffffu);
+  const FillNeighboursPhase fill{fluid, boundary, h2, r.fo.data(), r.fi.data(), r.bo.data(), r.bi.data(), scratch};
+  for (uint32_t k = 0; k < n; ++k) fill(k, NumberedLane{}, true);
+  return r;
+}
+
+// DFPBF_CUDA_ROW_SCRATCH's path, checked where there is no GPU: the rows built on the lanes' path,
+// from the count's scratch or walked again, are the CPU backend's rows entry for entry.
+TEST(EngineGrid, RowsCopiedFromTheLanesScratchAreTheCpuBackendsRows) {
+  const float h = 0.1f;
+  const Vec3 lo{0, 0, 0}, hi{0.5f, 0.4f, 0.4f};
+  std::mt19937 rng(31);
+  // About 50 fluid and 25 boundary neighbours inside, fewer near the faces.
+  const std::vector<Vec3> fluid = random_points(1000, lo, hi, rng);
+  const std::vector<Vec3> boundary = random_points(500, lo, hi, rng);
+  const EngineConfig c = grid_config(lo, hi, h);
+  CpuBackend b(c, fluid, std::vector<Vec3>(fluid.size(), Vec3{0, 0, 0}), boundary);
+  b.predicted_positions() = fluid;
+  ASSERT_FALSE(b.build_neighbourhoods().found);
+  // The backend's positions are in cell order now, so sorting them again keeps that order and
+  // gives the cell starts the phases walk.
+  const std::vector<Vec3> xs = b.predicted_positions();
+  const std::vector<Vec3> bs = b.boundary_positions();
+  CountingSortGridCpu fluid_grid, boundary_grid;
+  ASSERT_EQ(fluid_grid.sort(c.grid, xs), -1);
+  ASSERT_EQ(boundary_grid.sort(c.grid, bs), -1);
+  for (uint32_t k = 0; k < xs.size(); ++k) ASSERT_EQ(fluid_grid.permutation()[k], k);
+  for (uint32_t k = 0; k < bs.size(); ++k) ASSERT_EQ(boundary_grid.permutation()[k], k);
+  const GridView fv{c.grid, xs.data(), fluid_grid.cell_start().data()};
+  const GridView bv{c.grid, bs.data(), boundary_grid.cell_start().data()};
+  const uint32_t n = static_cast<uint32_t>(xs.size());
+  // Capacities below and above the median row, so both the copy and the second walk are taken.
+  std::vector<uint32_t> lengths(n);
+  for (uint32_t i = 0; i < n; ++i) lengths[i] = b.fluid_neighbour_offsets()[i + 1] - b.fluid_neighbour_offsets()[i];
+  std::nth_element(lengths.begin(), lengths.begin() + n / 2, lengths.end());
+  const uint32_t median = lengths[n / 2];
+  ASSERT_GT(median, 4u);
+  for (const uint32_t capacity : {0u, median, kRowScratchFluid}) {
+    SCOPED_TRACE("scratch capacity " + std::to_string(capacity));
+    const uint32_t bcap = capacity ? capacity / 2 : 0;
+    const LanePathRows r = rows_on_the_lanes_path(fv, bv, n, c.kernel.h2, capacity, bcap);
+    EXPECT_EQ(r.fo, b.fluid_neighbour_offsets());
+    EXPECT_EQ(r.fi, b.fluid_neighbour_indices());
+    EXPECT_EQ(r.bo, b.boundary_neighbour_offsets());
+    EXPECT_EQ(r.bi, b.boundary_neighbour_indices());
+  }
 }
 
 TEST(EngineGrid, ParticleOutsideTheGridIsReportedWithItsId) {

@@ -310,17 +310,27 @@ fi
 if has grid; then
   # Issue 19's grid build and the rest of the step, kernel by kernel (DFPBF_CUDA_KERNEL_TIMES=1,
   # cuda/kernel_timer.cuh): the tall column at 73.4k and 1M, with Chebyshev (the fastest solver
-  # there); the summary gets each run's line and its dearest kernels. Then the count and fill
-  # walks with 1 and 8 threads a particle (4 is the default) at the same sizes.
+  # there); the summary gets each run's line and its dearest kernels. Each size runs with the
+  # rows from two walks of the cells (DFPBF_CUDA_ROW_SCRATCH=0, the default) and from one
+  # (scratch 1: the fill copies the count's hits), the two one after the other; the summary gets
+  # the count and fill kernels of the second. GRID_LANES=1 adds the walks with 1 and 8 threads a
+  # particle (4 is the default) at the same sizes.
   for r in 0.025 0.010638298; do
-    DFPBF_CUDA_KERNEL_TIMES=1 $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 30 --warmup 5 \
-      --set particle_radius=$r --set solver.acceleration=chebyshev --csv "$OUT/grid-kernels-r$r.csv" \
-      >"$OUT/grid-kernels-r$r.log" 2>&1 &&
-      { note "$(bench_line grid-kernels-r$r "$OUT/grid-kernels-r$r.csv")";
-        note "$(sed -n '/^kernel (timed one by one)/,/^all timed kernels/p' "$OUT/grid-kernels-r$r.log" | head -14)"; } ||
-      note "grid kernels r=$r: FAILED ($(tail -2 "$OUT/grid-kernels-r$r.log" | tr '\n' ' '))"
+    for rs in 0 1; do
+      tag=grid-kernels-r$r$([ $rs = 1 ] && echo -scratch)
+      DFPBF_CUDA_ROW_SCRATCH=$rs DFPBF_CUDA_KERNEL_TIMES=1 $BIN bench scenes/tall_dam_break_73k.json --backend cuda \
+        --steps 30 --warmup 5 --set particle_radius=$r --set solver.acceleration=chebyshev --csv "$OUT/$tag.csv" \
+        >"$OUT/$tag.log" 2>&1 &&
+        { note "$(bench_line $tag "$OUT/$tag.csv")";
+          if [ $rs = 0 ]; then
+            note "$(sed -n '/^kernel (timed one by one)/,/^all timed kernels/p' "$OUT/$tag.log" | head -14)"
+          else
+            note "$(grep -E '^ *(count_neighbours|fill_neighbours|scan_rows)' "$OUT/$tag.log")"
+          fi; } ||
+        note "$tag: FAILED ($(tail -2 "$OUT/$tag.log" | tr '\n' ' '))"
+    done
   done
-  for r in 0.025 0.010638298; do
+  [ -z "${GRID_LANES:-}" ] || for r in 0.025 0.010638298; do
     for l in 1 8; do
       DFPBF_CUDA_LANES=$l $BIN bench scenes/tall_dam_break_73k.json --backend cuda --steps 30 --warmup 5 \
         --set particle_radius=$r --csv "$OUT/grid-lanes$l-r$r.csv" >"$OUT/grid-lanes$l-r$r.log" 2>&1 &&

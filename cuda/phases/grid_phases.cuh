@@ -1,7 +1,8 @@
 // The neighbour sets of a step (A4 line 5) as compressed rows, built by two phases: count each
 // particle's neighbours into its offset slot (scanned afterwards), then fill the rows in the
 // grid's scan order, so the rows do not depend on the number of threads or lanes. On the CPU
-// the count keeps the hits it walks and the fill copies them (RowScratch). Plus the bare pass
+// (and on the GPU with DFPBF_CUDA_ROW_SCRATCH=1) the count keeps the hits it walks and the fill
+// copies them (RowScratch). Plus the bare pass
 // and the boundary volumes, which walk the grid directly.
 #pragma once
 
@@ -20,15 +21,19 @@ namespace dfpbf {
 // Lane phases (neighbour_row_phases.cuh): on the GPU L threads share a particle's walk of the
 // grid, so the reads of a row's candidates are coalesced. Run over n + 1 particles: slot n gets
 // 0, so that the exclusive scan's last value is the total.
-// On the CPU (one thread a particle) the count also keeps each particle's first `capacity` hits
-// in a scratch row of its own, so that the fill copies them instead of walking the cells again
-// (the walk is most of the fill's time); a row longer than that is walked again by the fill.
-// The scratch holds one block of particles; the GPU passes none.
+// With a scratch, the count also keeps each particle's first `capacity` hits in a scratch row of
+// its own, so that the fill copies them instead of walking the cells again (the walk is most of
+// the fill's time); a row longer than that is walked again by the fill. The CPU's scratch holds
+// one block of particles; the GPU's, where DFPBF_CUDA_ROW_SCRATCH=1, every particle.
 struct RowScratch {
   uint32_t* fluid = nullptr;     // block * fluid_capacity, row k for particle first + k; null: none
   uint32_t* boundary = nullptr;  // block * boundary_capacity
   uint32_t fluid_capacity = 0, boundary_capacity = 0;
 };
+
+// The scratch rows' lengths, on both backends (a particle at rest density has about 34 fluid
+// neighbours, h = 4 r).
+constexpr uint32_t kRowScratchFluid = 48, kRowScratchBoundary = 64;
 
 // Particle first + k, into its counts at fluid_count[k] and boundary_count[k].
 struct CountNeighboursPhase {
@@ -60,9 +65,18 @@ struct CountNeighboursPhase {
         return;
       }
     }
-    const auto none = [](uint32_t, uint32_t) {};
-    const uint32_t cf = for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; }, none);
-    const uint32_t cb = for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; }, none);
+    // Each lane keeps its own hits at their numbers in the row (a group repeating the last
+    // particle keeps none); the test of `scratch.fluid` is the same for every lane of a group.
+    uint32_t *fs = nullptr, *bs = nullptr;
+    if (scratch.fluid && lanes.group_writes(writes)) {
+      fs = scratch.fluid + std::size_t{k} * scratch.fluid_capacity;
+      bs = scratch.boundary + std::size_t{k} * scratch.boundary_capacity;
+    }
+    const uint32_t fcap = scratch.fluid_capacity, bcap = scratch.boundary_capacity;
+    const uint32_t cf = for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; },
+                                                     [&](uint32_t j, uint32_t m) { if (fs && m < fcap) fs[m] = j; });
+    const uint32_t cb = for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; },
+                                                     [&](uint32_t b, uint32_t m) { if (bs && m < bcap) bs[m] = b; });
     if (!writes) return;
     fluid_count[k] = cf;
     boundary_count[k] = cb;
@@ -105,10 +119,25 @@ struct FillNeighboursPhase {
         return;
       }
     }
-    for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; },
-                                 [&](uint32_t j, uint32_t m) { if (group_writes) frow[m] = j; });
-    for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; },
-                                 [&](uint32_t b, uint32_t m) { if (group_writes) brow[m] = b; });
+    // A row that fit its scratch is copied, lane l taking entries l, l + L, ...; the others are
+    // walked again. Both tests give the same answer on every lane of a group (one particle).
+    const uint32_t lf = fluid_offsets[i + 1] - fluid_offsets[i], lb = boundary_offsets[i + 1] - boundary_offsets[i];
+    if (scratch.fluid && lf <= scratch.fluid_capacity) {
+      const uint32_t* const from = scratch.fluid + std::size_t{k} * scratch.fluid_capacity;
+      for (uint32_t m = lanes.first(); m < lf; m += lanes.stride())
+        if (group_writes) frow[m] = from[m];
+    } else {
+      for_each_point_near_numbered(fluid, p, h2, lanes, [&](uint32_t j) { return j != i; },
+                                   [&](uint32_t j, uint32_t m) { if (group_writes) frow[m] = j; });
+    }
+    if (scratch.boundary && lb <= scratch.boundary_capacity) {
+      const uint32_t* const from = scratch.boundary + std::size_t{k} * scratch.boundary_capacity;
+      for (uint32_t m = lanes.first(); m < lb; m += lanes.stride())
+        if (group_writes) brow[m] = from[m];
+    } else {
+      for_each_point_near_numbered(boundary, p, h2, lanes, [](uint32_t) { return true; },
+                                   [&](uint32_t b, uint32_t m) { if (group_writes) brow[m] = b; });
+    }
   }
 };
 

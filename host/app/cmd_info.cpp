@@ -34,6 +34,7 @@ int info_command() {
       std::printf("        %d threads a particle (DFPBF_CUDA_LANES), %s (DFPBF_CUDA_DETERMINISTIC)%s\n", t.lanes,
                   t.deterministic ? "deterministic" : "not deterministic",
                   t.kernel_times ? ", every kernel timed (DFPBF_CUDA_KERNEL_TIMES)" : "");
+      if (t.row_scratch) std::printf("        rows from one walk of the cells (DFPBF_CUDA_ROW_SCRATCH)\n");
     } catch (const std::invalid_argument& e) {
       std::printf("        %s\n", e.what());
     }

@@ -58,7 +58,7 @@ BackendChoice make_backend(const std::string& which, const Scene& scene, const I
 #if defined(DFPBF_HAVE_CUDA)
   try {
     constexpr int device = 0;
-    // DFPBF_CUDA_LANES and DFPBF_CUDA_DETERMINISTIC first, so that a bad value stops the run
+    // The DFPBF_CUDA_* variables first, so that a bad value stops the run
     // before any set-up.
     const CudaTuning tuning = cuda_tuning_from_environment();
     const EngineConfig config = make_engine_config(scene);

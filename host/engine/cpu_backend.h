@@ -133,7 +133,7 @@ class CpuBackend final : public Backend {
   std::vector<uint32_t> fluid_offsets_, fluid_indices_, boundary_offsets_, boundary_indices_;
   // The count phase's scratch rows (grid_phases.cuh, RowScratch): a row longer than its capacity
   // is walked again by the fill, so these only set the speed.
-  static constexpr uint32_t kRowScratchFluid = 48, kRowScratchBoundary = 64, kRowBlock = 16384;
+  static constexpr uint32_t kRowBlock = 16384;  // the capacities: grid_phases.cuh
   std::vector<uint32_t> row_scratch_fluid_, row_scratch_boundary_;
   // density_ holds rho / rho0 at the current x* (compute_alpha() formed it, nothing moved since).
   bool density_current_ = false;

@@ -20,10 +20,14 @@ std::size_t cuda_backend_bytes_needed(std::size_t fluid, std::size_t boundary, s
                                       bool warm_start = false, bool chebyshev = false, bool coarse = false,
                                       double neighbours = 45.0, double boundary_neighbours = 25.0);
 
+// DFPBF_CUDA_ROW_SCRATCH's rows: n + 1 of each capacity (cuda/phases/grid_phases.cuh).
+std::size_t row_scratch_bytes(std::size_t fluid);
+
 // Throws std::runtime_error with the numbers where a run of `fluid` particles and `boundary`
-// ones needs more than the current device has free (cuda_backend_bytes_needed).
+// ones needs more than the current device has free (cuda_backend_bytes_needed, plus `extra_bytes`
+// of buffers a tuning adds, such as DFPBF_CUDA_ROW_SCRATCH's rows).
 void check_cuda_backend_fits(const EngineConfig& config, std::size_t fluid, std::size_t boundary,
-                             const std::string& device_name);
+                             const std::string& device_name, std::size_t extra_bytes = 0);
 
 // Throws std::runtime_error (CUDA failures, too little device memory: how much was needed and
 // how much was free) when it cannot run.

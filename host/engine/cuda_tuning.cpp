@@ -18,7 +18,8 @@ bool switch_value(const char* name, const std::string& v, const char* what0, con
 
 }  // namespace
 
-CudaTuning cuda_tuning_from(const char* lanes, const char* deterministic, const char* kernel_times) {
+CudaTuning cuda_tuning_from(const char* lanes, const char* deterministic, const char* kernel_times,
+                            const char* row_scratch) {
   CudaTuning t;
   if (lanes && *lanes) {
     const std::string v = lanes;
@@ -35,12 +36,15 @@ CudaTuning cuda_tuning_from(const char* lanes, const char* deterministic, const 
     t.deterministic = switch_value("DFPBF_CUDA_DETERMINISTIC", deterministic, "skip the per-cell ordering", "keep it");
   if (kernel_times && *kernel_times)
     t.kernel_times = switch_value("DFPBF_CUDA_KERNEL_TIMES", kernel_times, "no per-kernel times", "time every kernel");
+  if (row_scratch && *row_scratch)
+    t.row_scratch = switch_value("DFPBF_CUDA_ROW_SCRATCH", row_scratch, "walk the cells twice for the rows",
+                                 "keep the count's hits for the fill");
   return t;
 }
 
 CudaTuning cuda_tuning_from_environment() {
   return cuda_tuning_from(std::getenv("DFPBF_CUDA_LANES"), std::getenv("DFPBF_CUDA_DETERMINISTIC"),
-                          std::getenv("DFPBF_CUDA_KERNEL_TIMES"));
+                          std::getenv("DFPBF_CUDA_KERNEL_TIMES"), std::getenv("DFPBF_CUDA_ROW_SCRATCH"));
 }
 
 }  // namespace dfpbf
