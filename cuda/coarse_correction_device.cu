@@ -33,7 +33,8 @@ CoarseCorrectionGpu::~CoarseCorrectionGpu() {
 }
 
 double CoarseCorrectionGpu::apply(const EngineConfig& config, CoarseCellRanges cells_of, const Neighbourhood& nb,
-                                  uint32_t n, const ParticleLauncher& launch, cudaStream_t stream, CoarseTargets out) {
+                                  uint32_t n, const ParticleLauncher& launch, cudaStream_t stream, CoarseTargets out,
+                                  bool density_current) {
   const float h = config.grid.cell_size;
   CoarseGrid grid{config.grid,          cells_of.fluid_start, cells_of.boundary_start, cells_of.boundary_body,
                   config.container_min, config.container_max, h * h * h / config.fluid_volume};
@@ -50,7 +51,7 @@ double CoarseCorrectionGpu::apply(const EngineConfig& config, CoarseCellRanges c
   grid.fill = fill_.data();  // after the resize: the buffer may have moved
   partial_.resize(particle_blocks(cells));
   total_.resize(2);
-  launch.each_lanes(n, DensityRatioPhase{nb, out.density}, "coarse_density");
+  if (!density_current) launch.each_lanes(n, DensityRatioPhase{nb, out.density}, "coarse_density");
   launch.each(cells, CoarseSourcePhase{grid, out.density, fill_.data(), type_.data(), source_.data(), pressure_.data()},
               "coarse_source");
   launch.each(cells, CoarseDiagonalPhase{grid, type_.data(), diagonal_.data()}, "coarse_diagonal");

@@ -38,9 +38,10 @@ class CoarseCorrectionGpu {
   CoarseCorrectionGpu(const CoarseCorrectionGpu&) = delete;
   CoarseCorrectionGpu& operator=(const CoarseCorrectionGpu&) = delete;
   ~CoarseCorrectionGpu();
-  // Returns the move's scale (0: no move).
+  // Returns the move's scale (0: no move). `density_current`: out.density already holds rho at
+  // x* (step 3's walk, nothing moved since), so it is not formed again (as the CPU's).
   double apply(const EngineConfig& config, CoarseCellRanges cells, const Neighbourhood& nb, uint32_t n,
-               const ParticleLauncher& launch, cudaStream_t stream, CoarseTargets out);
+               const ParticleLauncher& launch, cudaStream_t stream, CoarseTargets out, bool density_current);
   std::size_t bytes() const;
 
  private:

@@ -210,9 +210,11 @@ class CudaBackend final : public Backend {
   }
 
   double coarse_density_correction() override {
-    density_current_ = false;  // it forms rho at x* itself, and moves x*
-    return coarse_.apply(config_, {grid_.cell_start(), boundary_cell_start_.data(), bbody_.data()}, neighbourhood(),
-                         n_, launch_, stream_, {xp_.data(), density_.data(), delta_.data(), bound_.data()});
+    const double scale =
+        coarse_.apply(config_, {grid_.cell_start(), boundary_cell_start_.data(), bbody_.data()}, neighbourhood(), n_,
+                      launch_, stream_, {xp_.data(), density_.data(), delta_.data(), bound_.data()}, density_current_);
+    density_current_ = scale == 0.0;  // density_ holds rho at x* before the move; x* moved if scale > 0
+    return scale;
   }
   void update_velocities(float dt) override {
     launch_.each(n_, VelocityUpdatePhase{x_.data(), xp_.data(), v_.data(), 1.0f / dt}, "velocity_update");
@@ -575,7 +577,7 @@ double CudaBackend::time_bare_neighbour_pass(int repeats) {
 std::size_t CudaBackend::device_bytes() const {
   std::size_t total = grid_.bytes() + scan_temp_.bytes() + partial_.bytes() + total_.bytes() + fault_.bytes() +
                       bound_.bytes() + solver_->bytes() + rigid_.bytes() + impulse_sum_.bytes() +
-                      diffuse_.bytes() + dfsph_.bytes() + surfaces_.bytes();
+                      diffuse_.bytes() + dfsph_.bytes() + surfaces_.bytes() + coarse_.bytes();
   for (const auto* b : {&x_, &xp_, &v_, &delta_, &bx_, &bv_, &impulse_, &moment_, &push_,
                         &chebyshev_start_, &chebyshev_before_last_}) total += b->bytes();
   for (const auto* b : {&id_, &scratch_id_, &boundary_cell_start_, &bbody_, &fluid_offsets_, &boundary_offsets_,

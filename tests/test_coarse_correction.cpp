@@ -242,7 +242,7 @@ TEST(CoarseCorrection, TallColumnMatchesTheReference) {
 }
 
 // Where it does not apply, or a value is out of range, the loader says so, naming the file and
-// the key; on the CUDA backend the first step says it runs on the CPU backend only.
+// the key.
 TEST(CoarseCorrection, RefusedWithDfsphDynamicBodiesAndOutOfRangeValues) {
   nlohmann::json j = test::scene_file::base();
   j["solver"]["coarse_correction"] = true;
