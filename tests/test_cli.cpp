@@ -144,6 +144,17 @@ TEST(Cli, BenchPrintsPhasesAndWritesCsv) {
   EXPECT_NE(csv.find(",total,"), std::string::npos);
 }
 
+// The log names each body's own sample spacing, which the container's boundary.spacing does not
+// change (docs/scenes.md, "Rigid bodies").
+TEST(Cli, TheLogGivesEachBodysOwnSpacing) {
+  const std::string scene = std::string(DFPBF_SOURCE_DIR) + "/scenes/lifebuoy_no_wind.json";
+  const Result r = run_dfpbf("bench " + scene + " --backend cpu --steps 1 --warmup 0 --set particle_radius=0.05" +
+                             " --set boundary.spacing=1.6 --set bodies.0.spacing=1.5 --csv /dev/null");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("body 1 'lifebuoy': dynamic, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" boundary particles at spacing 1.5 r, "), std::string::npos) << r.output;
+}
+
 TEST(Cli, CudaBackendWithoutUsableGpuFailsClearly) {
   if (!dfpbf::query_gpus().devices.empty()) GTEST_SKIP() << "a GPU is usable here";
   TempDir t;

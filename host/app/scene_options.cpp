@@ -29,13 +29,17 @@ PreparedRun prepare_run(const SceneOptions& o) {
   r.sampling_notes = describe_fluid_sampling(r.initial);
   for (std::size_t k = 0; k < r.initial.bodies.size(); ++k) {
     const BodySample& b = r.initial.bodies[k];
+    // The body's own sample spacing (bodies[i].spacing), not the container's boundary.spacing:
+    // a user who coarsened the walls sees here that the bodies kept theirs.
+    const double spacing = r.scene.bodies[k].spacing;
     char line[300];
     if (b.dynamic)
-      std::snprintf(line, sizeof line, "body %zu '%s': dynamic, %zu boundary particles, %.4g m^3, %.4g kg", k + 1,
-                    b.name.c_str(), b.count, b.volume, b.mass);
+      std::snprintf(line, sizeof line,
+                    "body %zu '%s': dynamic, %zu boundary particles at spacing %.3g r, %.4g m^3, %.4g kg", k + 1,
+                    b.name.c_str(), b.count, spacing, b.volume, b.mass);
     else
-      std::snprintf(line, sizeof line, "body %zu '%s': static, %zu boundary particles, %.4g m^3", k + 1,
-                    b.name.c_str(), b.count, b.volume);
+      std::snprintf(line, sizeof line, "body %zu '%s': static, %zu boundary particles at spacing %.3g r, %.4g m^3",
+                    k + 1, b.name.c_str(), b.count, spacing, b.volume);
     r.sampling_notes.push_back(line);
   }
   BackendChoice choice = make_backend(o.backend, r.scene, r.initial);
