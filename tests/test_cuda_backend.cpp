@@ -64,11 +64,20 @@ State by_id(const State& s) {
   return o;
 }
 
-// Sets DFPBF_CUDA_LANES (threads a particle) for the backends made while it lives.
-class LanesForThisScope {
+// Sets an environment variable for the backends made while it lives (an exception included).
+class EnvForThisScope {
  public:
-  explicit LanesForThisScope(const char* lanes) { setenv("DFPBF_CUDA_LANES", lanes, 1); }
-  ~LanesForThisScope() { unsetenv("DFPBF_CUDA_LANES"); }
+  EnvForThisScope(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
+  ~EnvForThisScope() { unsetenv(name_); }
+
+ private:
+  const char* name_;
+};
+
+// DFPBF_CUDA_LANES (threads a particle).
+class LanesForThisScope : public EnvForThisScope {
+ public:
+  explicit LanesForThisScope(const char* lanes) : EnvForThisScope("DFPBF_CUDA_LANES", lanes) {}
 };
 
 // Every lane count sums each neighbour row in its own order, so each is checked.
@@ -205,52 +214,55 @@ TEST(Cuda, NeighbourSetsEqualBruteForce) {
   REQUIRE_GPU();
   const Scene scene = test::box_scene({0.6, 0.5, 0.5}, {0, 0, 0}, {0.6, 0.5, 0.5}, 0.025, "rdfpbf");
   const InitialState st = test::random_compressed_state(scene, static_cast<unsigned>(std::random_device{}()));
-  for (const char* lanes : {"1", "4", "16"})
-  for (const char* row_scratch : {"0", "1"}) {
-    const LanesForThisScope use(lanes);
-    setenv("DFPBF_CUDA_ROW_SCRATCH", row_scratch, 1);
-    SCOPED_TRACE(std::string("threads a particle: ") + lanes + ", DFPBF_CUDA_ROW_SCRATCH=" + row_scratch);
-    auto gpu = test::make_gpu(scene, st);
-    unsetenv("DFPBF_CUDA_ROW_SCRATCH");
-    gpu->predict(0.0f);
-    ASSERT_FALSE(gpu->build_neighbourhoods().found);
-    std::vector<uint32_t> fo, fi, bo, bi;
-    gpu->download_neighbour_lists(fo, fi, bo, bi);
-    static std::vector<uint32_t> walked[4];  // the rows without the scratch, same lanes
-    if (row_scratch[0] == '0') {
-      walked[0] = fo, walked[1] = fi, walked[2] = bo, walked[3] = bi;
-    } else {
-      EXPECT_EQ(fo, walked[0]);
-      EXPECT_EQ(fi, walked[1]);
-      EXPECT_EQ(bo, walked[2]);
-      EXPECT_EQ(bi, walked[3]);
-      uint32_t longer = 0;
-      for (std::size_t i = 0; i + 1 < bo.size(); ++i) longer += bo[i + 1] - bo[i] > kRowScratchBoundary;
-      EXPECT_GT(longer, 0u) << "no boundary row longer than the scratch: the second walk went untested";
-    }
-    const State s = state_of(*gpu);
-    const float h2 = make_engine_config(scene).kernel.h2;
-    ASSERT_EQ(bo.size(), s.x.size() + 1);
-    for (uint32_t i = 0; i < s.x.size(); ++i) {
-      for (uint32_t k = bo[i] + 1; k < bo[i + 1]; ++k) ASSERT_LT(bi[k - 1], bi[k]) << "boundary row of " << s.id[i];
-    }
-    // Pairs within 1e-5 h^2 of the support radius may fall either way (the GPU may round the
-    // distance differently); every other pair must be decided exactly as brute force decides it.
-    std::size_t pairs = 0;
-    for (uint32_t i = 0; i < s.x.size(); ++i) {
-      const std::vector<uint32_t> got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
-      for (std::size_t k = 1; k < got.size(); ++k)
-        ASSERT_LT(got[k - 1], got[k]) << "row of " << s.id[i] << " out of the walk's order at entry " << k;
-      for (uint32_t j = 0; j < s.x.size(); ++j) {
-        if (j == i) continue;
-        const float d2 = length_squared(s.x[i] - s.x[j]);
-        const bool listed = std::binary_search(got.begin(), got.end(), j);
-        if (std::abs(d2 - h2) < 1e-5f * h2) continue;
-        ASSERT_EQ(listed, d2 < h2) << "particles " << s.id[i] << " and " << s.id[j] << ", distance^2 " << d2;
-        pairs += listed;
+  for (const char* lanes : {"1", "4", "16"}) {
+    std::vector<uint32_t> walked[4];  // the rows without the scratch, same lanes
+    for (const char* row_scratch : {"0", "1"}) {
+      const LanesForThisScope use(lanes);
+      SCOPED_TRACE(std::string("threads a particle: ") + lanes + ", DFPBF_CUDA_ROW_SCRATCH=" + row_scratch);
+      std::unique_ptr<Backend> gpu;
+      {
+        const EnvForThisScope scratch("DFPBF_CUDA_ROW_SCRATCH", row_scratch);
+        gpu = test::make_gpu(scene, st);
       }
+      gpu->predict(0.0f);
+      ASSERT_FALSE(gpu->build_neighbourhoods().found);
+      std::vector<uint32_t> fo, fi, bo, bi;
+      gpu->download_neighbour_lists(fo, fi, bo, bi);
+      if (row_scratch[0] == '0') {
+        walked[0] = fo, walked[1] = fi, walked[2] = bo, walked[3] = bi;
+      } else {
+        EXPECT_EQ(fo, walked[0]);
+        EXPECT_EQ(fi, walked[1]);
+        EXPECT_EQ(bo, walked[2]);
+        EXPECT_EQ(bi, walked[3]);
+        uint32_t longer = 0;
+        for (std::size_t i = 0; i + 1 < bo.size(); ++i) longer += bo[i + 1] - bo[i] > kRowScratchBoundary;
+        EXPECT_GT(longer, 0u) << "no boundary row longer than the scratch: the second walk went untested";
+      }
+      const State s = state_of(*gpu);
+      const float h2 = make_engine_config(scene).kernel.h2;
+      ASSERT_EQ(bo.size(), s.x.size() + 1);
+      for (uint32_t i = 0; i < s.x.size(); ++i) {
+        for (uint32_t k = bo[i] + 1; k < bo[i + 1]; ++k) ASSERT_LT(bi[k - 1], bi[k]) << "boundary row of " << s.id[i];
+      }
+      // Pairs within 1e-5 h^2 of the support radius may fall either way (the GPU may round the
+      // distance differently); every other pair must be decided exactly as brute force decides it.
+      std::size_t pairs = 0;
+      for (uint32_t i = 0; i < s.x.size(); ++i) {
+        const std::vector<uint32_t> got(fi.begin() + fo[i], fi.begin() + fo[i + 1]);
+        for (std::size_t k = 1; k < got.size(); ++k)
+          ASSERT_LT(got[k - 1], got[k]) << "row of " << s.id[i] << " out of the walk's order at entry " << k;
+        for (uint32_t j = 0; j < s.x.size(); ++j) {
+          if (j == i) continue;
+          const float d2 = length_squared(s.x[i] - s.x[j]);
+          const bool listed = std::binary_search(got.begin(), got.end(), j);
+          if (std::abs(d2 - h2) < 1e-5f * h2) continue;
+          ASSERT_EQ(listed, d2 < h2) << "particles " << s.id[i] << " and " << s.id[j] << ", distance^2 " << d2;
+          pairs += listed;
+        }
+      }
+      EXPECT_GT(pairs, 10 * s.x.size());
     }
-    EXPECT_GT(pairs, 10 * s.x.size());
   }
 }
 

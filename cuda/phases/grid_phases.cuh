@@ -2,8 +2,8 @@
 // particle's neighbours into its offset slot (scanned afterwards), then fill the rows in the
 // grid's scan order, so the rows do not depend on the number of threads or lanes. On the CPU
 // (and on the GPU with DFPBF_CUDA_ROW_SCRATCH=1) the count keeps the hits it walks and the fill
-// copies them (RowScratch). Plus the bare pass
-// and the boundary volumes, which walk the grid directly.
+// copies them (RowScratch). Plus the bare pass and the boundary volumes, which walk the grid
+// directly.
 #pragma once
 
 #include "cuda/core/host_device.cuh"
